@@ -1,0 +1,1 @@
+"""Engine controls: fuel control / EEC schedules and limiters."""

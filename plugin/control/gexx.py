@@ -1,0 +1,91 @@
+"""GEXX fuel control CNTRL (AIR4548B Appendix A): speed demand from PLA, pressure-ratio demand,
+rate-limited fuel flow and nozzle area, nominal VSV schedule (errata #11 on the A8 error sign)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..config import Section
+from ..tables import fct
+
+
+@dataclass(frozen=True, slots=True)
+class GexxControl:
+    speed_err_gain: float
+    speed_err_limit: float
+    speed_rate_gain: float
+    pr_err_norm: float
+    loop_gain_rpm: float
+    fuel_rate_gain: float
+    fuel_rate_limit: float
+    fuel_min_pph: float
+    fuel_max_pph: float
+    a8_rate_gain: float
+    a8_rate_limit: float
+    a8_min_in2: float
+    a8_max_in2: float
+    pqd_pnrm0: float
+    pqd_dpnrm: float
+    pqd: tuple[float, ...]
+
+    @staticmethod
+    def from_section(s: Section) -> "GexxControl":
+        c = GexxControl(
+            speed_err_gain=s.take_float("speed_err_gain", 0, 10),
+            speed_err_limit=s.take_float("speed_err_limit", 0, 10),
+            speed_rate_gain=s.take_float("speed_rate_gain", 0, 10),
+            pr_err_norm=s.take_float("pr_err_norm", 1e-3, 100),
+            loop_gain_rpm=s.take_float("loop_gain_rpm", 0, 1e6),
+            fuel_rate_gain=s.take_float("fuel_rate_gain", 0, 10),
+            fuel_rate_limit=s.take_float("fuel_rate_limit", 0, 10),
+            fuel_min_pph=s.take_float("fuel_min_pph", 0, 1e6),
+            fuel_max_pph=s.take_float("fuel_max_pph", 0, 1e6),
+            a8_rate_gain=s.take_float("a8_rate_gain", 0, 10),
+            a8_rate_limit=s.take_float("a8_rate_limit", 0, 10),
+            a8_min_in2=s.take_float("a8_min_in2", 0, 1e6),
+            a8_max_in2=s.take_float("a8_max_in2", 0, 1e6),
+            pqd_pnrm0=s.take_float("pqd_pnrm0", -100, 200),
+            pqd_dpnrm=s.take_float("pqd_dpnrm", 1e-3, 100),
+            pqd=s.take_floats("pqd", min_len=2, lo=0.5, hi=100),
+        )
+        s.finish()
+        if c.fuel_min_pph >= c.fuel_max_pph:
+            raise s.fail("fuel_min_pph", "must be below fuel_max_pph")
+        if c.a8_min_in2 >= c.a8_max_in2:
+            raise s.fail("a8_min_in2", "must be below a8_max_in2")
+        return c
+
+    def scaled(self, k: float) -> "GexxControl":
+        """The same control for an engine of k times the flow (fuel and area limits scale)."""
+        from dataclasses import replace
+        return replace(self, fuel_min_pph=self.fuel_min_pph * k, fuel_max_pph=self.fuel_max_pph * k,
+                       a8_min_in2=self.a8_min_in2 * k, a8_max_in2=self.a8_max_in2 * k)
+
+    def errors(self, pla: float, pnrm: float, n_rpm: float, ndot_rpm_s: float,
+               p3q2: float) -> tuple[float, float]:
+        """Speed error PNRME (with rate term) and pressure-ratio error PQE."""
+        lim = self.speed_err_limit
+        e = (pla - pnrm) * self.speed_err_gain
+        e = -lim if e < -lim else lim if e > lim else e
+        e = e - self.speed_rate_gain * pnrm * ndot_rpm_s / n_rpm
+        e = -lim if e < -lim else lim if e > lim else e
+        pqd = fct(pnrm, self.pqd_pnrm0, self.pqd_dpnrm, self.pqd)
+        return e, (pqd - p3q2) / self.pr_err_norm
+
+    def step(self, pla: float, dt_s: float, pnrm: float, n_rpm: float, ndot_rpm_s: float,
+             p3q2: float, wf_pph: float, a8_in2: float) -> tuple[float, float]:
+        """New (fuel flow pph, nozzle area in2) after one control step."""
+        e_n, e_pr = self.errors(pla, pnrm, n_rpm, ndot_rpm_s, p3q2)
+        lim = self.fuel_rate_limit
+        r = self.fuel_rate_gain * ((e_n + e_pr) * self.loop_gain_rpm)
+        r = -lim if r < -lim else lim if r > lim else r
+        wf = wf_pph + wf_pph * dt_s * r
+        wf = self.fuel_min_pph if wf < self.fuel_min_pph else \
+            self.fuel_max_pph if wf > self.fuel_max_pph else wf
+        lim = self.a8_rate_limit
+        r = self.a8_rate_gain * ((e_n - e_pr) * self.loop_gain_rpm)
+        r = -lim if r < -lim else lim if r > lim else r
+        a8 = a8_in2 + a8_in2 * dt_s * r
+        a8 = self.a8_min_in2 if a8 < self.a8_min_in2 else \
+            self.a8_max_in2 if a8 > self.a8_max_in2 else a8
+        return wf, a8

@@ -1,0 +1,1 @@
+"""Aerothermodynamic component library (AIR4548B 4.3) and engine assemblies."""

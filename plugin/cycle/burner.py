@@ -1,0 +1,46 @@
+"""Main burner with heat soak (AIR4548B Eq. 3; GEXX lines 1499-1525)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..config import Section
+
+
+@dataclass(frozen=True, slots=True)
+class Burner:
+    dt_per_far_degR: float
+    dt_far_curvature: float
+    pressure_loss_coeff: float
+    soak_h_gain: float
+    soak_gas_drop: float
+    soak_metal_gain: float
+
+    @staticmethod
+    def from_section(s: Section) -> "Burner":
+        b = Burner(
+            dt_per_far_degR=s.take_float("dt_per_far_degR", 0, 1e6),
+            dt_far_curvature=s.take_float("dt_far_curvature", 0, 100),
+            pressure_loss_coeff=s.take_float("pressure_loss_coeff", 0, 1),
+            soak_h_gain=s.take_float("soak_h_gain", 0, 10),
+            soak_gas_drop=s.take_float("soak_gas_drop", 0, 1),
+            soak_metal_gain=s.take_float("soak_metal_gain", 0, 100),
+        )
+        s.finish()
+        return b
+
+    def evaluate(self, w36_lbm_s: float, wf_lbm_s: float, t3_degR: float, p3_psia: float,
+                 tm_metal_degR: float, loss_scale: float):
+        """Returns (T4, P4, W4, FAR4, heat to metal QPC in Btu/s).
+
+        loss_scale divides the W^2 loss coefficient (1/k^2 for an engine scaled by flow k).
+        """
+        far = wf_lbm_s / w36_lbm_s
+        t4a = t3_degR + self.dt_per_far_degR * far * (1.0 - self.dt_far_curvature * far)
+        p4 = p3_psia - self.pressure_loss_coeff * loss_scale * w36_lbm_s * w36_lbm_s \
+            * t3_degR / p3_psia
+        # heat soak: metal at TMPC exchanges with the mean gas temperature (Eq. 3)
+        dm = 0.5 * (t3_degR + t4a) - tm_metal_degR
+        qpc = w36_lbm_s * dm * self.soak_h_gain
+        t4 = t4a - dm * self.soak_gas_drop
+        return t4, p4, w36_lbm_s + wf_lbm_s, far, qpc

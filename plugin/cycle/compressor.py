@@ -1,0 +1,200 @@
+"""Parametric compressor map with variable-stator and Reynolds effects (GEXX CMP2X).
+
+Inputs are the corrected speed PNRM (%), the operating-line parameter GH (a use-before-calculated
+guess carried by the engine), the VSV angle and a Reynolds index; outputs are the pressure ratio,
+the map corrected flow and the corrected work HRM = dh / T2.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..config import Section
+from ..gas_math import cubic
+from ..tables import segment
+
+
+@dataclass(frozen=True, slots=True)
+class VsvModel:
+    angle_min_deg: float
+    angle_max_deg: float
+    sched_pnrm_min: float
+    sched_pnrm_max: float
+    sched_dpnrm: float
+    sched_deg: tuple[float, ...]
+    flow_pnrm_min: float
+    flow_pnrm_max: float
+    flow_offset: tuple[float, ...]
+    flow_curve: tuple[float, ...]
+    loss_pnrm_min: float
+    loss_pnrm_break: float
+    loss_pnrm_max: float
+    loss_offset_low: tuple[float, ...]
+    loss_offset_high: tuple[float, ...]
+    loss_curve: float
+
+    @staticmethod
+    def from_section(s: Section) -> "VsvModel":
+        v = VsvModel(
+            angle_min_deg=s.take_float("angle_min_deg", -90, 90),
+            angle_max_deg=s.take_float("angle_max_deg", -90, 90),
+            sched_pnrm_min=s.take_float("sched_pnrm_min", 0, 200),
+            sched_pnrm_max=s.take_float("sched_pnrm_max", 0, 200),
+            sched_dpnrm=s.take_float("sched_dpnrm", 1e-3, 200),
+            sched_deg=s.take_floats("sched_deg", min_len=2, lo=-90, hi=90),
+            flow_pnrm_min=s.take_float("flow_pnrm_min", 0, 200),
+            flow_pnrm_max=s.take_float("flow_pnrm_max", 0, 200),
+            flow_offset=s.take_floats("flow_offset", 3),
+            flow_curve=s.take_floats("flow_curve", 3),
+            loss_pnrm_min=s.take_float("loss_pnrm_min", 0, 200),
+            loss_pnrm_break=s.take_float("loss_pnrm_break", 0, 200),
+            loss_pnrm_max=s.take_float("loss_pnrm_max", 0, 200),
+            loss_offset_low=s.take_floats("loss_offset_low", 4),
+            loss_offset_high=s.take_floats("loss_offset_high", 2),
+            loss_curve=s.take_float("loss_curve", 0, 1),
+        )
+        s.finish()
+        return v
+
+    def nominal_deg(self, pnrm: float) -> float:
+        """Nominal VSV schedule (TAB of CMP2X / CNTRL / TIME0)."""
+        x = pnrm
+        if x < self.sched_pnrm_min:
+            x = self.sched_pnrm_min
+        if x > self.sched_pnrm_max:
+            x = self.sched_pnrm_max
+        pos = (x - self.sched_pnrm_min) / self.sched_dpnrm
+        i = int(pos)
+        lo = self.sched_deg[i]
+        return lo + (pos - i) * (self.sched_deg[i + 1] - lo)
+
+    def scalars(self, pnrm: float, vsv_deg: float) -> tuple[float, float]:
+        """Flow/work scalar SVSVW and loss scalar SVSVL for off-schedule stators."""
+        vsv = vsv_deg
+        if vsv < self.angle_min_deg:
+            vsv = self.angle_min_deg
+        if vsv > self.angle_max_deg:
+            vsv = self.angle_max_deg
+        dv = vsv - self.nominal_deg(pnrm)
+        p = min(max(pnrm, self.flow_pnrm_min), self.flow_pnrm_max)
+        fo = self.flow_offset
+        off = (fo[2] * p + fo[1]) * p + fo[0]
+        fc = self.flow_curve
+        dum = dv + off
+        s_w = ((fc[2] * dum + fc[1]) * dum + fc[0]) / ((fc[2] * off + fc[1]) * off + fc[0])
+        p = max(pnrm, self.loss_pnrm_min)
+        if p > self.loss_pnrm_break:
+            p = min(p, self.loss_pnrm_max)
+            off = self.loss_offset_high[1] * p + self.loss_offset_high[0]
+        else:
+            off = cubic(self.loss_offset_low, p)
+        dum = dv + off
+        c = self.loss_curve
+        s_l = (c * dum * dum + 1.0) / (c * off * off + 1.0)
+        return s_w, s_l * s_w
+
+
+@dataclass(frozen=True, slots=True)
+class CompressorMap:
+    pnrm0_pct: float
+    inv_dpnrm: float
+    gh_ll_design: float
+    flow_scalar: float
+    wqn: tuple[float, ...]
+    xm_ll: tuple[float, ...]
+    xm_sl: tuple[float, ...]
+    vq_uqd: tuple[float, ...]
+    gh_ll: tuple[float, ...]
+    gl_sl: tuple[float, ...]
+    vq0: float
+    inv_dvq: float
+    xl_ssl: tuple[float, ...]
+    reynolds_c1: float
+    reynolds_c2: float
+    reynolds_dflow_min: float
+    tip_speed_gain: float
+    work_gain: float
+    vsv: VsvModel
+    pnrm_max_pct: float
+
+    @staticmethod
+    def from_section(s: Section) -> "CompressorMap":
+        n = len(s.data.get("wqn", ()))
+        pnrm0 = s.take_float("pnrm0_pct", -100, 100)
+        dp = s.take_float("dpnrm_pct", 1e-3, 100)
+        m = CompressorMap(
+            pnrm0_pct=pnrm0,
+            inv_dpnrm=1.0 / dp,
+            gh_ll_design=s.take_float("gh_ll_design", 1e-6, 100),
+            flow_scalar=s.take_float("flow_scalar", 1e-6, 1e6),
+            wqn=s.take_floats("wqn", min_len=3),
+            xm_ll=s.take_floats("xm_ll", n),
+            xm_sl=s.take_floats("xm_sl", n),
+            vq_uqd=s.take_floats("vq_uqd", n),
+            gh_ll=s.take_floats("gh_ll", n),
+            gl_sl=s.take_floats("gl_sl", n),
+            vq0=s.take_float("vq0"),
+            inv_dvq=1.0 / s.take_float("dvq", 1e-6, 10),
+            xl_ssl=s.take_floats("xl_ssl", min_len=3),
+            reynolds_c1=s.take_float("reynolds_c1", 0, 10),
+            reynolds_c2=s.take_float("reynolds_c2", 1e-6, 10),
+            reynolds_dflow_min=s.take_float("reynolds_dflow_min", -1, 0),
+            tip_speed_gain=s.take_float("tip_speed_gain", 0, 1),
+            work_gain=s.take_float("work_gain", 0, 10),
+            vsv=VsvModel.from_section(s.section("vsv")),
+            pnrm_max_pct=pnrm0 + dp * (n - 1),
+        )
+        s.finish()
+        return m
+
+    def evaluate(self, gh: float, pnrm: float, vsv_deg: float, rni: float,
+                 su_flow: float, su_loss: float) -> tuple[float, float, float]:
+        """Pressure ratio, map corrected flow WRB (lbm/s) and HRM (Btu/lbm/degR)."""
+        s_w, s_l = self.vsv.scalars(pnrm, vsv_deg)
+        n = len(self.wqn)
+        i, f = segment(pnrm, self.pnrm0_pct, self.inv_dpnrm, n)
+        a = self.wqn
+        wrll = (a[i] + f * (a[i + 1] - a[i])) * pnrm
+        a = self.xm_ll
+        xmll = a[i] + f * (a[i + 1] - a[i])
+        a = self.xm_sl
+        xmsl = (a[i] + f * (a[i + 1] - a[i])) / self.gh_ll_design
+        xmj = xmll - xmsl * gh
+        if xmj > 1.0:
+            xmj = 1.0
+        r = (1.0 + 0.2 * xmll * xmll) / (1.0 + 0.2 * xmj * xmj)
+        wrb = self.flow_scalar * (wrll * r * r * r * xmj / xmll)
+        # Reynolds-number scalars on flow and loss
+        drn = self.reynolds_c1 * (1.0 - 1.0 / rni) / wrb
+        if drn < self.reynolds_dflow_min:
+            drn = self.reynolds_dflow_min
+        s_rw = 1.0 + drn
+        if s_rw > 1.0:
+            s_rw = 1.0
+        s_rl = 1.0 - drn / self.reynolds_c2
+        if s_rl < 1.0:
+            s_rl = 1.0
+        wrb = su_flow * s_w * s_rw * wrb
+        # loss
+        a = self.gh_ll
+        ghll = a[i] + f * (a[i + 1] - a[i])
+        a = self.gl_sl
+        glsl = su_loss * s_l * s_rl * (a[i] + f * (a[i + 1] - a[i]))
+        a = self.vq_uqd
+        vq = a[i] + f * (a[i + 1] - a[i])
+        j, g = segment(vq, self.vq0, self.inv_dvq, len(self.xl_ssl))
+        a = self.xl_ssl
+        xlssl = a[j] + g * (a[j + 1] - a[j])
+        if gh > 0.0:
+            xlssl = xlssl / self.gh_ll_design
+        ghr = s_w * (ghll + gh)
+        ghri = ghr - glsl - xlssl * gh * gh
+        # pressure ratio and work
+        gutr = self.tip_speed_gain * pnrm * pnrm
+        tqi = gutr * ghri + 1.0
+        rt = 0.45 * tqi + 0.55           # two Newton steps for sqrt(TQI), as the listing
+        rt = 0.5 * (rt + tqi / rt)
+        rt = 0.5 * (rt + tqi / rt)
+        pqb = tqi * tqi * tqi * rt
+        hrm = ghr * gutr * self.work_gain
+        return pqb, wrb, hrm

@@ -1,0 +1,77 @@
+"""Convergent nozzle: flow balance (GEXX lines 1583-1593) and gross thrust.
+
+``flow_error`` is the seed's nozzle continuity check: the pressure ratio the nozzle needs to pass W7
+through the effective area against the one it has. ``gross_thrust`` is not in GEXX: momentum plus
+pressure thrust of a convergent nozzle, choked or not, times a thrust coefficient.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..config import Section
+from ..units import G_LBM_FT_PER_LBF_S2, IN2_PER_FT2, R_AIR_FT_LBF_PER_LBM_DEGR
+
+
+@dataclass(frozen=True, slots=True)
+class Nozzle:
+    cd_slope: float
+    cd_intercept: float
+    crit_flow_a: float
+    crit_flow_b: float
+    choke_fps_a: float
+    choke_fps_b: float
+    subcrit_c1: float
+    subcrit_c2: float
+    flow_relax: float
+    thrust_coeff: float
+
+    @staticmethod
+    def from_section(s: Section) -> "Nozzle":
+        n = Nozzle(
+            cd_slope=s.take_float("cd_slope", 0, 1),
+            cd_intercept=s.take_float("cd_intercept", 0.1, 1.2),
+            crit_flow_a=s.take_float("crit_flow_a", 0, 10),
+            crit_flow_b=s.take_float("crit_flow_b", 0, 1),
+            choke_fps_a=s.take_float("choke_fps_a", 0, 10),
+            choke_fps_b=s.take_float("choke_fps_b", 0, 1),
+            subcrit_c1=s.take_float("subcrit_c1", -10, 10),
+            subcrit_c2=s.take_float("subcrit_c2", -10, 10),
+            flow_relax=s.take_float("flow_relax", 0, 2),
+            thrust_coeff=s.take_float("thrust_coeff", 0.5, 1.0),
+        )
+        s.finish()
+        return n
+
+    def flow_error(self, w7: float, t7: float, p7: float, a8_in2: float, pamb: float) -> float:
+        """YP8: relative excess of the available over the required pressure ratio."""
+        pr = p7 / pamb
+        a8_eff = (self.cd_slope * (pr - 1.0) + self.cd_intercept) * a8_in2
+        fp_ratio = w7 * math.sqrt(t7) / a8_eff / p7 / (self.crit_flow_a - self.crit_flow_b * t7)
+        fps = pr * fp_ratio
+        req = fps
+        if fps <= self.choke_fps_a - self.choke_fps_b * t7:
+            req = 1.0 - self.subcrit_c1 * fps + self.subcrit_c2 * fps * fps
+        return (pr - req) / req
+
+    def gross_thrust(self, w7: float, t7: float, p7: float, gamma: float, pamb: float) -> float:
+        """Gross thrust (lbf) of a convergent nozzle passing w7 (lbm/s) at total T7, P7."""
+        if p7 <= pamb or w7 <= 0.0:
+            return 0.0
+        gm1 = gamma - 1.0
+        exponent = gamma / gm1
+        p_crit_ratio = (2.0 / (gamma + 1.0)) ** exponent      # P8/P7 when choked
+        grt = G_LBM_FT_PER_LBF_S2 * R_AIR_FT_LBF_PER_LBM_DEGR   # ft^2/(s^2 degR)
+        if pamb / p7 <= p_crit_ratio:                         # choked: sonic throat
+            t8 = 2.0 * t7 / (gamma + 1.0)
+            p8 = p7 * p_crit_ratio
+            v8 = math.sqrt(gamma * grt * t8)
+        else:                                                 # fully expanded to ambient
+            p8 = pamb
+            t8 = t7 * (pamb / p7) ** (gm1 / gamma)
+            v8 = math.sqrt(2.0 * exponent * grt * (t7 - t8))
+        rho8 = p8 * IN2_PER_FT2 / (R_AIR_FT_LBF_PER_LBM_DEGR * t8)   # lbm/ft^3
+        area_ft2 = w7 / (rho8 * v8)                               # throat area passing w7
+        fg = w7 * v8 / G_LBM_FT_PER_LBF_S2 + (p8 - pamb) * IN2_PER_FT2 * area_ft2
+        return self.thrust_coeff * fg

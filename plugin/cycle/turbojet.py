@@ -1,0 +1,470 @@
+"""The GEXX single-spool turbojet (AIR4548B Appendix A) assembled from the component library.
+
+One step is the listing's CLM (cycle with the single-pass balance of its use-before-calculated
+guesses: compressor operating parameter GH, turbine loss HL41R and turbine-exit pressure ratio P5Q,
+each relaxed once per step from the mismatch it caused) followed by the control CNTRL. Shaft speed and
+burner metal temperature are integrated explicitly (Eq. 2, Eq. 3); the station-7 volume is substepped.
+
+State, inputs and outputs are immutable values; ``step`` is pure.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..control.gexx import GexxControl
+from ..interfaces import EngineInputs
+from ..tables import fct
+from ..units import G_LBM_FT_PER_LBF_S2, S_PER_H
+from .burner import Burner
+from .compressor import CompressorMap
+from .gas import GasModel
+from .nozzle import Nozzle
+from .turbine import TurbineMap
+from .volume import Volume, volume_substep
+
+
+@dataclass(frozen=True, slots=True)
+class InputRanges:
+    pla_min: float
+    pla_max: float
+    pla_default: float
+    p2_min_psia: float
+    p2_max_psia: float
+    t2_min_degR: float
+    t2_max_degR: float
+    pamb_min_psia: float
+    pamb_max_psia: float
+    bleed_min_frac: float
+    bleed_max_frac: float
+
+
+@dataclass(frozen=True, slots=True)
+class Time0Tables:
+    pla0: float
+    dpla: float
+    wf_over_p2: tuple[float, ...]
+    a8_in2: tuple[float, ...]
+    gh: tuple[float, ...]
+    p5q: tuple[float, ...]
+    hl41r: tuple[float, ...]
+    tm_burner_degR: tuple[float, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Scaling:
+    """Flow scaling of a validated engine (k = flow factor). See engines/README.md."""
+    flow_factor: float = 1.0
+    mass_exponent: float = 1.5
+    base_engine: str = ""
+
+
+@dataclass(frozen=True, slots=True)
+class GexxParams:
+    name: str
+    native_dt_s: float
+    design_speed_rpm: float
+    corrected_speed_gain: float
+    ranges: InputRanges
+    map_flow_factor: float
+    corrected_flow_gain: float
+    reynolds_p_gain: float
+    reynolds_t2_gain: float
+    cool_chargeable_frac: float
+    cool_nonchargeable_frac: float
+    turbine_gh_relax: float
+    turbine_loss_relax: float
+    exhaust_loss_coeff: float
+    inertia_slug_ft2: float
+    accel_const: float
+    accessory_c2: float
+    accessory_c3: float
+    accessory_scale: float
+    inlet_recovery: float
+    gas: GasModel
+    compressor: CompressorMap
+    burner: Burner
+    turbine: TurbineMap
+    volume: Volume
+    nozzle: Nozzle
+    control: GexxControl
+    time0: Time0Tables
+    scaling: Scaling = Scaling()
+
+
+@dataclass(frozen=True, slots=True)
+class GexxState:
+    n_rpm: float
+    ndot_rpm_s: float
+    gh_guess: float          # GHHG
+    hl41r_guess: float       # HL41RG
+    p5q_guess: float         # P5QG = P5 / (P2 * W2RM)
+    tm_burner_degR: float    # TMPC, burner metal temperature
+    w7_lbm_s: float
+    h7_btu_lbm: float
+    p7_psia: float
+    wf_pph: float            # ZWFM, fuel flow demand = metered fuel
+    a8_in2: float            # ZA8
+    vsv_deg: float           # ZVSV2
+    trb_idx: tuple[int, int, int, int, int]
+
+
+@dataclass(frozen=True, slots=True)
+class GexxOutputs:
+    lever: float
+    phase: str
+    n_rpm: float
+    n_pct: float
+    ndot_rpm_s: float
+    pnrm_pct: float          # corrected speed at which the step's compressor map was read (PNRM2)
+    p3q2: float
+    wf_pph: float
+    a8_in2: float
+    vsv_deg: float
+    w2_lbm_s: float
+    p3_psia: float
+    t3_degR: float
+    t4_degR: float
+    t41_degR: float
+    p5_psia: float
+    t5_degR: float
+    w5_lbm_s: float
+    p7_psia: float
+    t7_degR: float
+    w7_lbm_s: float
+    bleed_lbm_s: float
+    pw_turbine_btu_s: float
+    pw_compressor_btu_s: float
+    pw_accessory_btu_s: float
+    thrust_gross_lbf: float
+    ram_drag_lbf: float
+    thrust_lbf: float
+    off_map: bool
+
+    @property
+    def egt_degR(self) -> float:
+        """EGT is the turbine-exit total temperature T5 (after the non-chargeable cooling mixes)."""
+        return self.t5_degR
+
+    @property
+    def fuel_flow_pph(self) -> float:
+        return self.wf_pph
+
+
+class GexxEngine:
+    """GEXX engine model: immutable parameters, explicit state."""
+
+    kind = "gexx-turbojet"
+    spools = 1
+
+    def __init__(self, params: GexxParams) -> None:
+        self.p = params
+
+    # ----------------------------------------------------------------- lever
+    @property
+    def lever_default(self) -> float:
+        return self.p.ranges.pla_default
+
+    @property
+    def lever_range(self) -> tuple[float, float]:
+        return self.p.ranges.pla_min, self.p.ranges.pla_max
+
+    def lever_from_throttle(self, throttle_norm: float) -> float:
+        lo, hi = self.lever_range
+        return lo + (hi - lo) * throttle_norm
+
+    def throttle_from_lever(self, lever: float) -> float:
+        lo, hi = self.lever_range
+        return (lever - lo) / (hi - lo)
+
+    def clamp_inputs(self, inp: EngineInputs) -> tuple[EngineInputs, list[str]]:
+        """Inputs limited to the engine's ranges (A.1.3), with one message per limit hit."""
+        r = self.p.ranges
+        msgs: list[str] = []
+
+        def lim(name: str, v: float, lo: float, hi: float, unit: str) -> float:
+            if v < lo:
+                msgs.append(f"{name} = {v:g}{unit} is below the minimum {lo:g}{unit}; set to {lo:g}")
+                return lo
+            if v > hi:
+                msgs.append(f"{name} = {v:g}{unit} exceeds the maximum {hi:g}{unit}; set to {hi:g}")
+                return hi
+            return v
+
+        out = EngineInputs(
+            lever=lim("pla", inp.lever, r.pla_min, r.pla_max, ""),
+            p2_psia=lim("p2", inp.p2_psia, r.p2_min_psia, r.p2_max_psia, " psia"),
+            t2_degR=lim("t2", inp.t2_degR, r.t2_min_degR, r.t2_max_degR, " degR"),
+            pamb_psia=lim("pamb", inp.pamb_psia, r.pamb_min_psia, r.pamb_max_psia, " psia"),
+            v0_ft_s=inp.v0_ft_s,
+            bleed_frac=lim("bleed", inp.bleed_frac, r.bleed_min_frac, r.bleed_max_frac, ""),
+        )
+        return out, msgs
+
+    # ----------------------------------------------------------------- step
+    def step(self, s: GexxState, inp: EngineInputs, dt_s: float) -> tuple[GexxState, GexxOutputs]:
+        """One engine step: cycle (CLM) then control (CNTRL)."""
+        new, out = self._cycle(s, inp, dt_s, False)
+        p = self.p
+        wf, a8 = p.control.step(inp.lever, dt_s, out.n_rpm * p.corrected_speed_gain
+                                / math.sqrt(inp.t2_degR), new.n_rpm, new.ndot_rpm_s,
+                                out.p3_psia / inp.p2_psia, new.wf_pph, new.a8_in2)
+        vsv = p.compressor.vsv.nominal_deg(new.n_rpm * p.corrected_speed_gain
+                                           / math.sqrt(inp.t2_degR))
+        new = replace(new, wf_pph=wf, a8_in2=a8, vsv_deg=vsv)
+        out = replace(out, wf_pph=wf, a8_in2=a8, vsv_deg=vsv)
+        return new, out
+
+    def _cycle(self, s: GexxState, inp: EngineInputs, dt_s: float, init_volume: bool,
+               bisect: bool = False) -> tuple[GexxState, GexxOutputs]:
+        p = self.p
+        gas = p.gas
+        k = p.scaling.flow_factor
+        loss_scale = 1.0 / (k * k)
+        p2, t2, pamb = inp.p2_psia, inp.t2_degR, inp.pamb_psia
+        xnh = s.n_rpm
+        rt2 = math.sqrt(t2)
+        pnrm = xnh * p.corrected_speed_gain / rt2
+        h2 = gas.h_air(t2)
+        rni = p2 * (t2 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t2 * t2)
+        # compressor
+        p3q2, w2rm, hrm2 = p.compressor.evaluate(s.gh_guess, pnrm, s.vsv_deg, rni, 1.0, 1.0)
+        w2r = p.map_flow_factor * w2rm
+        dh3 = hrm2 * t2
+        h3 = h2 + dh3
+        w2 = k * w2r * p2 / rt2 * p.corrected_flow_gain
+        t3 = gas.t_air(h3)
+        w3 = w2
+        pw_c = w3 * dh3
+        p3 = p3q2 * p2
+        # compressor-discharge bleeds: cooling (fractions of W2) and customer bleed (of W3)
+        wc_nch = p.cool_nonchargeable_frac * w2
+        wc_ch = p.cool_chargeable_frac * w2
+        bleed = inp.bleed_frac * w3
+        w36 = w3 - (wc_nch + wc_ch) - bleed
+        # burner with heat soak
+        wfc = s.wf_pph / S_PER_H
+        t4, p4, w4, far4, qpc = p.burner.evaluate(w36, wfc, t3, p3, s.tm_burner_degR, loss_scale)
+        h4 = gas.h_products(t4, far4)
+        p5 = s.p5q_guess * p2 * w2rm
+        # turbine
+        w41 = w4 + wc_ch
+        h41 = (w4 * h4 + wc_ch * h3) / w41
+        far41 = wfc / (w41 - wfc)
+        t41 = gas.t_products(h41, far41, gas.t_from_hj_turbine_inlet)
+        tff41 = w41 * math.sqrt(t41) / p4 / k
+        p4q5 = p4 / p5
+        idx = s.trb_idx
+        if bisect or init_volume:
+            idx = p.turbine.initial_indices(p4q5, xnh, t41, s.hl41r_guess)
+        wrb41, hrm41, hl41rp, _, idx, off_map = p.turbine.evaluate(
+            p4q5, xnh, t41, s.hl41r_guess, idx)
+        ytff = (wrb41 - tff41) / wrb41
+        yl41r = hl41rp - s.hl41r_guess
+        dh41 = hrm41 * t41
+        h5p = h41 - dh41
+        w5 = w41 + wc_nch
+        h5 = (w41 * h5p + wc_nch * h3) / w5
+        far5 = wfc / (w5 - wfc)
+        t5 = gas.t_products(h5, far5, gas.t_from_hj_turbine_exit)
+        # shaft power balance (Eq. 2)
+        pw_t = w41 * dh41
+        pw_acc = k * p.accessory_scale * xnh * xnh * (p.accessory_c2 + xnh * p.accessory_c3)
+        j = p.inertia_slug_ft2 * k ** p.scaling.mass_exponent
+        xnhdot = p.accel_const * (pw_t - pw_c - pw_acc) / (j * xnh)
+        # station-7 volume and nozzle, substepped
+        w7, h7, p7 = s.w7_lbm_s, s.h7_btu_lbm, s.p7_psia
+        n_sub = max(1, math.ceil(dt_s / p.volume.substep_max_s - 1e-9))
+        cm, cce = p.volume.gains(dt_s / n_sub, k)
+        gamma5 = gas.gamma_of_h(h5)
+        noz = p.nozzle
+        duct = p.exhaust_loss_coeff * loss_scale
+        a8 = s.a8_in2
+        t7 = t5
+        for _ in range(n_sub):
+            dp57 = -duct * w5 * w5 * t5 / p5
+            if init_volume:
+                init_volume = False
+                p7, h7, w7 = p5 + dp57, h5, w5
+            p5, w5, h7, p7 = volume_substep(gamma5, cm, cce, h5, p5, dp57, w5, w7, h7, p7)
+            far7 = wfc / (w7 - wfc)
+            t7 = gas.t_products(h7, far7, gas.t_from_hj_nozzle)
+            w7 = w7 * (1.0 + noz.flow_relax * noz.flow_error(w7, t7, p7, a8, pamb))
+        # use-before-calculated guesses for the next step, and the explicit integrations
+        new = GexxState(
+            n_rpm=xnh + xnhdot * dt_s,
+            ndot_rpm_s=xnhdot,
+            gh_guess=s.gh_guess - p.turbine_gh_relax * ytff,
+            hl41r_guess=s.hl41r_guess + p.turbine_loss_relax * yl41r,
+            p5q_guess=p5 / (p2 * w2rm),
+            tm_burner_degR=s.tm_burner_degR + qpc * dt_s * p.burner.soak_metal_gain
+            / k ** p.scaling.mass_exponent,
+            w7_lbm_s=w7, h7_btu_lbm=h7, p7_psia=p7,
+            wf_pph=s.wf_pph, a8_in2=s.a8_in2, vsv_deg=s.vsv_deg, trb_idx=idx,
+        )
+        fg = noz.gross_thrust(w7, t7, p7, gas.gamma_of_h(h7), pamb)
+        ram = w2 * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
+        n_end = new.n_rpm
+        out = GexxOutputs(
+            lever=inp.lever, phase="run", n_rpm=n_end, n_pct=100.0 * n_end / p.design_speed_rpm,
+            ndot_rpm_s=xnhdot, pnrm_pct=pnrm, p3q2=p3q2, wf_pph=s.wf_pph, a8_in2=s.a8_in2,
+            vsv_deg=s.vsv_deg, w2_lbm_s=w2, p3_psia=p3, t3_degR=t3, t4_degR=t4, t41_degR=t41,
+            p5_psia=p5, t5_degR=t5, w5_lbm_s=w41 + wc_nch, p7_psia=p7, t7_degR=t7, w7_lbm_s=w7,
+            bleed_lbm_s=bleed, pw_turbine_btu_s=pw_t, pw_compressor_btu_s=pw_c,
+            pw_accessory_btu_s=pw_acc, thrust_gross_lbf=fg, ram_drag_lbf=ram,
+            thrust_lbf=fg - ram,
+            off_map=off_map or pnrm > p.compressor.pnrm_max_pct,
+        )
+        return new, out
+
+    # ----------------------------------------------------------------- initialization
+    def _guess(self, inp: EngineInputs) -> GexxState:
+        """TIME0's table guesses at this lever (corrected for the engine-face condition)."""
+        p, t = self.p, self.p.time0
+        k = p.scaling.flow_factor
+        pla = inp.lever
+        theta = inp.t2_degR / 518.67
+
+        def tab(ys: tuple[float, ...]) -> float:
+            return fct(pla, t.pla0, t.dpla, ys)
+
+        return GexxState(
+            n_rpm=pla * math.sqrt(inp.t2_degR) / p.corrected_speed_gain, ndot_rpm_s=0.0,
+            gh_guess=tab(t.gh), hl41r_guess=tab(t.hl41r), p5q_guess=tab(t.p5q),
+            tm_burner_degR=tab(t.tm_burner_degR) * theta, w7_lbm_s=0.0, h7_btu_lbm=0.0,
+            p7_psia=0.0, wf_pph=k * inp.p2_psia * tab(t.wf_over_p2) * math.sqrt(theta),
+            a8_in2=k * tab(t.a8_in2), vsv_deg=p.compressor.vsv.nominal_deg(pla),
+            trb_idx=(0, 0, 0, 0, 0))
+
+    def time0_state(self, inp: EngineInputs) -> tuple[GexxState, GexxOutputs]:
+        """The seed's own zero-time balance (TIME0): table guesses valid at sea-level static, one
+        cycle pass with the speed held, one control pass. Kept to reproduce Table A3; use
+        ``initial_state`` for a converged steady state anywhere."""
+        p = self.p
+        s = self._guess(replace(inp, t2_degR=inp.t2_degR))
+        s = replace(s, tm_burner_degR=fct(inp.lever, p.time0.pla0, p.time0.dpla,
+                                          p.time0.tm_burner_degR),
+                    wf_pph=p.scaling.flow_factor * inp.p2_psia
+                    * fct(inp.lever, p.time0.pla0, p.time0.dpla, p.time0.wf_over_p2))
+        n_hold = s.n_rpm
+        dt = p.native_dt_s
+        first = True
+        for _ in range(100):
+            ndot_prev = s.ndot_rpm_s
+            new, out = self._cycle(s, inp, dt, first, bisect=True)
+            first = False
+            pnrm = n_hold * p.corrected_speed_gain / math.sqrt(inp.t2_degR)
+            wf, a8 = p.control.step(inp.lever, dt, pnrm, n_hold, new.ndot_rpm_s,
+                                    out.p3_psia / inp.p2_psia, new.wf_pph, new.a8_in2)
+            vsv = p.compressor.vsv.nominal_deg(pnrm)
+            s = replace(new, n_rpm=n_hold, wf_pph=wf, a8_in2=a8, vsv_deg=vsv)
+            out = replace(out, n_rpm=n_hold, n_pct=100.0 * n_hold / p.design_speed_rpm,
+                          wf_pph=wf, a8_in2=a8, vsv_deg=vsv)
+            if abs(s.ndot_rpm_s - ndot_prev) < 1.0:
+                return s, out
+        raise RuntimeError("TIME0 zero-time balance not achieved after 100 iterations")
+
+    _UNKNOWNS = ("n_rpm", "gh_guess", "hl41r_guess", "p5q_guess", "tm_burner_degR",
+                 "w7_lbm_s", "h7_btu_lbm", "p7_psia", "wf_pph", "a8_in2")
+
+    def _state_of(self, x, t2_degR: float, idx) -> GexxState:
+        p = self.p
+        pnrm = x[0] * p.corrected_speed_gain / math.sqrt(t2_degR)
+        return GexxState(n_rpm=x[0], ndot_rpm_s=0.0, gh_guess=x[1], hl41r_guess=x[2],
+                         p5q_guess=x[3], tm_burner_degR=x[4], w7_lbm_s=x[5], h7_btu_lbm=x[6],
+                         p7_psia=x[7], wf_pph=x[8], a8_in2=x[9],
+                         vsv_deg=p.compressor.vsv.nominal_deg(pnrm), trb_idx=idx)
+
+    def _residuals(self, x, inp: EngineInputs, fixed: dict[int, float]):
+        """Steady-state residuals: every state stationary under one step, both loops nulled."""
+        p = self.p
+        dt = p.native_dt_s
+        s = self._state_of(x, inp.t2_degR, (0, 0, 0, 0, 0))
+        new, out = self._cycle(s, inp, dt, False, bisect=True)
+        pnrm = new.n_rpm * p.corrected_speed_gain / math.sqrt(inp.t2_degR)
+        e_n, e_pr = p.control.errors(inp.lever, pnrm, new.n_rpm, new.ndot_rpm_s,
+                                     out.p3_psia / inp.p2_psia)
+        r = [new.ndot_rpm_s / 100.0,
+             (new.gh_guess - s.gh_guess),
+             (new.hl41r_guess - s.hl41r_guess) * 100.0,
+             (new.p5q_guess - s.p5q_guess) / s.p5q_guess,
+             (new.tm_burner_degR - s.tm_burner_degR) / s.tm_burner_degR,
+             (new.w7_lbm_s - s.w7_lbm_s) / s.w7_lbm_s,
+             (new.h7_btu_lbm - s.h7_btu_lbm) / s.h7_btu_lbm,
+             (new.p7_psia - s.p7_psia) / s.p7_psia,
+             e_n + e_pr, e_n - e_pr]
+        for i, v in fixed.items():
+            r[i] = (x[i] - v) / v
+        return np.array(r), out
+
+    def initial_state(self, inp: EngineInputs, *, running: bool = True,
+                      tol: float = 1e-10) -> tuple[GexxState, GexxOutputs]:
+        """Steady state at this flight condition and lever, solved directly (Newton on the
+        stationarity of one step; no marching in time). Actuator limits are honoured: if the fuel
+        or nozzle loop cannot null its error inside its limits, it rests on the limit."""
+        if not running:
+            raise ValueError(f"{self.p.name}: an engine at rest needs the sub-idle regimes, "
+                             "which this model does not have yet")
+        p = self.p
+        g = self._guess(inp)
+        first, _ = self._cycle(g, inp, p.native_dt_s, True)
+        x = np.array([g.n_rpm, g.gh_guess, g.hl41r_guess, g.p5q_guess, g.tm_burner_degR,
+                      first.w7_lbm_s, first.h7_btu_lbm, first.p7_psia, g.wf_pph, g.a8_in2])
+        c = p.control
+        k = 8  # index of wf in x; 9 is a8
+        limits = {8: (c.fuel_min_pph, c.fuel_max_pph), 9: (c.a8_min_in2, c.a8_max_in2)}
+        fixed: dict[int, float] = {}
+        for _ in range(3):
+            x = self._newton(x, inp, fixed, tol)
+            moved = False
+            for i, (lo, hi) in limits.items():
+                if i not in fixed and not (lo <= x[i] <= hi):
+                    fixed[i] = lo if x[i] < lo else hi
+                    x[i] = fixed[i]
+                    moved = True
+            if not moved:
+                break
+            x = self._newton(x, inp, fixed, tol)
+        del k
+        s = self._state_of(x, inp.t2_degR, (0, 0, 0, 0, 0))
+        new, out = self._cycle(s, inp, p.native_dt_s, False, bisect=True)
+        s = replace(s, trb_idx=new.trb_idx, ndot_rpm_s=new.ndot_rpm_s)
+        return s, out
+
+    def _newton(self, x, inp: EngineInputs, fixed: dict[int, float], tol: float):
+        x = x.copy()
+        r, _ = self._residuals(x, inp, fixed)
+        norm = float(np.max(np.abs(r)))
+        for _ in range(40):
+            if norm < tol:
+                return x
+            n = len(x)
+            jac = np.empty((n, n))
+            for j in range(n):
+                h = 1e-7 * max(abs(x[j]), 1e-3)
+                xp = x.copy()
+                xp[j] += h
+                jac[:, j] = (self._residuals(xp, inp, fixed)[0] - r) / h
+            try:
+                dx = np.linalg.solve(jac, -r)
+            except np.linalg.LinAlgError:
+                break
+            step = 1.0
+            for _ in range(12):
+                xn = x + step * dx
+                if np.all(xn[[0, 3, 4, 5, 6, 7, 8, 9]] > 0):
+                    rn, _ = self._residuals(xn, inp, fixed)
+                    nn = float(np.max(np.abs(rn)))
+                    if np.isfinite(nn) and nn < norm:
+                        break
+                step *= 0.5
+            else:
+                break
+            x, r, norm = xn, rn, nn
+        if norm < 1e-6:
+            return x
+        raise RuntimeError(f"{self.p.name}: steady state not converged at {inp} "
+                           f"(residual {norm:.3g})")

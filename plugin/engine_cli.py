@@ -1,0 +1,250 @@
+"""`python -m plugin engine`: run one engine alone (the seed's RTM program, generalised)."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import sys
+import time
+from dataclasses import dataclass, replace
+
+from .atmosphere import flight_condition
+from .config import ConfigError
+from .engines import load_engine
+from .interfaces import EngineInputs
+from .units import T_SL_DEGR, P_SL_PSIA, degR_to_degC
+
+COLUMNS = ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct", "thrust_lbf",
+           "fuel_flow_pph", "egt_degR", "pnrm_pct", "p3q2", "wf_pph", "a8_in2", "vsv_deg",
+           "n_rpm", "ndot_rpm_s", "p3_psia", "w2_lbm_s", "thrust_gross_lbf", "ram_drag_lbf",
+           "tsfc_lbm_lbf_h", "t3_degR", "t4_degR", "t41_degR", "t5_degR", "p5_psia", "t7_degR",
+           "p7_psia", "w7_lbm_s", "bleed_lbm_s", "p2_psia", "t2_degR", "pamb_psia", "off_map")
+KEYS = ("pla", "throttle", "bleed", "cutoff", "starter", "ignition")
+
+
+class UsageError(Exception):
+    """Bad option or input: reported in one line, exit status 2."""
+
+
+def add_parser(sub) -> None:
+    ap = sub.add_parser("engine", help="run one engine alone and write its time history",
+                        description=__doc__)
+    ap.add_argument("engine", metavar="ENGINE",
+                    help="a folder name under engines/ (e.g. gexx) or a path to an engine folder")
+    ap.add_argument("--model", choices=("aerothermo", "tf"), default="aerothermo")
+    ap.add_argument("--alt-ft", type=float)
+    ap.add_argument("--mach", type=float)
+    ap.add_argument("--disa-degR", type=float, dest="disa_degR")
+    ap.add_argument("--p2-psia", type=float, dest="p2_psia")
+    ap.add_argument("--t2-degR", type=float, dest="t2_degR")
+    ap.add_argument("--pamb-psia", type=float, dest="pamb_psia")
+    ap.add_argument("--init", choices=("running", "off", "time0"), default="running",
+                    help="running: balanced steady state at the first lever position; "
+                         "time0: the seed's own one-pass TIME0 balance (GEXX, sea level); "
+                         "off: engine at rest")
+    ap.add_argument("--dt", type=float, help="engine step in s (default: the engine's native step)")
+    ap.add_argument("--until", type=float, default=0.0, help="end time in s (default 0)")
+    ap.add_argument("--at", nargs="+", action="append", default=[], metavar="T KEY=VALUE",
+                    help="from the first step starting at or after T - dt/2, set KEY (repeatable)")
+    ap.add_argument("--every", type=int, default=1, help="write every Nth step")
+    ap.add_argument("--csv", metavar="PATH|-", help="write the time history as CSV")
+    ap.set_defaults(func=main)
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    time_s: float
+    key: str
+    value: float
+
+
+def parse_events(groups: list[list[str]]) -> list[Event]:
+    events = []
+    for g in groups:
+        try:
+            t = float(g[0])
+        except ValueError:
+            raise UsageError(f"--at {' '.join(g)}: '{g[0]}' is not a time in seconds") from None
+        if len(g) < 2:
+            raise UsageError(f"--at {g[0]}: give at least one KEY=VALUE")
+        for kv in g[1:]:
+            key, sep, val = kv.partition("=")
+            if not sep or key not in KEYS:
+                raise UsageError(f"--at {g[0]}: '{kv}' is not KEY=VALUE with KEY one of "
+                                 + ", ".join(KEYS))
+            try:
+                v = float(val)
+            except ValueError:
+                raise UsageError(f"--at {g[0]}: value of '{key}' is not a number: '{val}'") from None
+            if not math.isfinite(v):
+                raise UsageError(f"--at {g[0]}: value of '{key}' must be finite")
+            events.append(Event(t, key, v))
+    return sorted(events, key=lambda e: e.time_s)   # stable: same-time keys keep their order
+
+
+def ambient_inputs(args, model) -> tuple[EngineInputs, str]:
+    direct = [args.p2_psia, args.t2_degR, args.pamb_psia]
+    flight = [args.alt_ft, args.mach, args.disa_degR]
+    if any(v is not None for v in direct):
+        if any(v is not None for v in flight):
+            raise UsageError("give either --alt-ft/--mach/--disa-degR or "
+                             "--p2-psia/--t2-degR/--pamb-psia, not both")
+        p2 = P_SL_PSIA if args.p2_psia is None else args.p2_psia
+        t2 = T_SL_DEGR if args.t2_degR is None else args.t2_degR
+        pamb = P_SL_PSIA if args.pamb_psia is None else args.pamb_psia
+        for name, v in (("--p2-psia", p2), ("--t2-degR", t2), ("--pamb-psia", pamb)):
+            if not (math.isfinite(v) and v > 0):
+                raise UsageError(f"{name} must be a positive number, got {v}")
+        return EngineInputs(0.0, p2, t2, pamb, 0.0), \
+            f"P2 {p2:.3f} psia, T2 {t2:.2f} degR, Pamb {pamb:.3f} psia"
+    try:
+        fc = flight_condition(args.alt_ft or 0.0, args.mach or 0.0, args.disa_degR or 0.0,
+                              model.p.inlet_recovery)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    return EngineInputs(0.0, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s), \
+        (f"{fc.alt_ft:g} ft, M{fc.mach:g}, ISA{fc.disa_degR:+g} degR: P2 {fc.p2_psia:.3f} psia, "
+         f"T2 {fc.t2_degR:.2f} degR, Pamb {fc.pamb_psia:.3f} psia")
+
+
+def apply(model, inp: EngineInputs, ev: Event) -> EngineInputs:
+    if ev.key == "pla":
+        return replace(inp, lever=ev.value)
+    if ev.key == "throttle":
+        return replace(inp, lever=model.lever_from_throttle(min(max(ev.value, 0.0), 1.0))) \
+            if 0.0 <= ev.value <= 1.0 else _warn_throttle(model, inp, ev)
+    if ev.key == "bleed":
+        return replace(inp, bleed_frac=ev.value)
+    if ev.key in ("cutoff", "starter"):
+        if ev.value != 0.0:
+            raise UsageError(f"{ev.key}={ev.value:g}: {model.p.name} has no sub-idle regimes yet "
+                             "(start, shutdown and windmill come with the sub-idle models)")
+        return inp
+    return inp   # ignition: no effect on an engine that is burning
+
+
+def _warn_throttle(model, inp, ev):
+    v = min(max(ev.value, 0.0), 1.0)
+    warn(f"throttle = {ev.value:g} is outside 0..1; set to {v:g}")
+    return replace(inp, lever=model.lever_from_throttle(v))
+
+
+_warned: set[str] = set()
+
+
+def warn(msg: str) -> None:
+    if msg not in _warned:
+        _warned.add(msg)
+        print(f"warning: {msg}", file=sys.stderr)
+
+
+def row(model, t: float, inp: EngineInputs, o) -> list:
+    tsfc = o.wf_pph / o.thrust_lbf if o.thrust_lbf > 1e-6 else float("nan")
+    return [t, inp.lever, model.throttle_from_lever(inp.lever), o.phase, o.n_pct, o.n_pct,
+            o.thrust_lbf, o.fuel_flow_pph, o.egt_degR, o.pnrm_pct, o.p3q2, o.wf_pph, o.a8_in2,
+            o.vsv_deg, o.n_rpm, o.ndot_rpm_s, o.p3_psia, o.w2_lbm_s, o.thrust_gross_lbf,
+            o.ram_drag_lbf, tsfc, o.t3_degR, o.t4_degR, o.t41_degR, o.t5_degR, o.p5_psia,
+            o.t7_degR, o.p7_psia, o.w7_lbm_s, o.bleed_lbm_s, inp.p2_psia, inp.t2_degR,
+            inp.pamb_psia, int(o.off_map)]
+
+
+def fmt(v) -> str:
+    return f"{v:.9g}" if isinstance(v, float) else str(v)
+
+
+def main(args) -> int:
+    try:
+        return run(args)
+    except (UsageError, ConfigError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+def run(args) -> int:
+    if args.model == "tf":
+        raise UsageError("--model tf: transfer-function models are not available yet "
+                         "(they are generated from the aerothermo model by tf-generate)")
+    model = load_engine(args.engine)
+    dt = model.p.native_dt_s if args.dt is None else args.dt
+    if not (math.isfinite(dt) and 1e-4 <= dt <= 0.1):
+        raise UsageError(f"--dt {dt}: must be between 0.0001 and 0.1 s")
+    if not (math.isfinite(args.until) and 0 <= args.until <= 1e6):
+        raise UsageError(f"--until {args.until}: must be between 0 and 1e6 s")
+    if args.every < 1:
+        raise UsageError(f"--every {args.every}: must be 1 or more")
+    if args.init == "off":
+        raise UsageError(f"--init off: {model.p.name} has no sub-idle regimes yet "
+                         "(an engine at rest needs start, windmill and rundown models)")
+    events = parse_events(args.at)
+    base, where = ambient_inputs(args, model)
+    inp = replace(base, lever=model.lever_default)
+    # events at or before the first step's start set the initial condition
+    pending = list(events)
+    while pending and pending[0].time_s - dt / 2 <= 0.0:
+        inp = apply(model, inp, pending.pop(0))
+    inp = clamp(model, inp)
+    if args.init == "time0":
+        state, out = model.time0_state(inp)
+    else:
+        try:
+            state, out = model.initial_state(inp, running=True)
+        except RuntimeError as exc:
+            raise UsageError(str(exc)) from None
+
+    n_steps = int(math.floor(args.until / dt + 1e-9))
+    sink = None
+    writer = None
+    if args.csv:
+        sink = sys.stdout if args.csv == "-" else open(args.csv, "w", newline="")
+        writer = csv.writer(sink, lineterminator="\n")
+        writer.writerow(COLUMNS)
+        writer.writerow([fmt(v) for v in row(model, 0.0, inp, out)])
+    report = sys.stderr if args.csv == "-" else sys.stdout
+    first = out
+    peak_n = out.n_pct
+    wall0 = time.perf_counter()
+    progress_every = max(1, n_steps // 20) if n_steps >= 50000 else 0
+    for k in range(1, n_steps + 1):
+        t_start = (k - 1) * dt
+        changed = False
+        while pending and pending[0].time_s - dt / 2 <= t_start + 1e-12:
+            inp = apply(model, inp, pending.pop(0))
+            changed = True
+        if changed:
+            inp = clamp(model, inp)
+        state, out = model.step(state, inp, dt)
+        peak_n = max(peak_n, out.n_pct)
+        if writer is not None and k % args.every == 0:
+            writer.writerow([fmt(v) for v in row(model, k * dt, inp, out)])
+        if progress_every and k % progress_every == 0:
+            print(f"  {100 * k // n_steps:3d} %  t = {k * dt:.1f} s", file=sys.stderr)
+    wall = time.perf_counter() - wall0
+    if sink is not None and sink is not sys.stdout:
+        sink.close()
+    summary(report, model, where, dt, n_steps, wall, first, out, peak_n, args.csv)
+    return 0
+
+
+def clamp(model, inp: EngineInputs) -> EngineInputs:
+    out, msgs = model.clamp_inputs(inp)
+    for m in msgs:
+        warn(m)
+    return out
+
+
+def summary(fh, model, where, dt, n_steps, wall, first, last, peak_n, csv_path) -> None:
+    def line(label, o):
+        tsfc = o.wf_pph / o.thrust_lbf if o.thrust_lbf > 1e-6 else float("nan")
+        return (f"  {label:<8} N {o.n_pct:6.2f} %  thrust {o.thrust_lbf:8.1f} lbf  "
+                f"fuel {o.wf_pph:7.1f} pph  TSFC {tsfc:.3f} lb/(lbf h)  "
+                f"EGT {degR_to_degC(o.egt_degR):6.1f} C  P3 {o.p3_psia:6.2f} psia")
+    print(f"{model.p.name}: {where}", file=fh)
+    print(f"  {n_steps} steps of {dt:g} s in {wall:.2f} s wall"
+          + (f" ({1e6 * wall / n_steps:.0f} us/step)" if n_steps else ""), file=fh)
+    print(line("initial", first), file=fh)
+    if n_steps:
+        print(line("final", last), file=fh)
+        print(f"  peak N {peak_n:.2f} %", file=fh)
+    if csv_path and csv_path != "-":
+        print(f"  time history: {csv_path}", file=fh)

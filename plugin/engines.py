@@ -1,0 +1,57 @@
+"""Engine folders: resolve a name or path under engines/, load its data, build its model.
+
+An engine folder holds ``engine.toml``. Its ``kind`` selects the model; ``kind = "scaled"`` declares
+a flow-scaled copy of another engine folder (see engines/README.md).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .config import ConfigError, Section, open_section
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+ENGINES_DIR = REPO_ROOT / "engines"
+MODEL_KINDS = ("gexx-turbojet", "scaled")
+
+
+def resolve_engine_dir(name_or_path: str | Path) -> Path:
+    """An engine folder: a name under engines/ or a path to a folder holding engine.toml."""
+    p = Path(name_or_path)
+    for cand in (p, ENGINES_DIR / str(name_or_path)):
+        if (cand / "engine.toml").is_file():
+            return cand.resolve()
+    names = sorted(d.name for d in ENGINES_DIR.iterdir() if (d / "engine.toml").is_file()) \
+        if ENGINES_DIR.is_dir() else []
+    raise ConfigError(f"engine '{name_or_path}': no engine.toml there or under {ENGINES_DIR} "
+                      f"(available: {', '.join(names) or 'none'})")
+
+
+def load_engine(name_or_path: str | Path, _seen: tuple[Path, ...] = ()):
+    """The engine model of a folder (an object with initial_state and step)."""
+    folder = resolve_engine_dir(name_or_path)
+    if folder in _seen:
+        raise ConfigError(f"{folder / 'engine.toml'}: scaled engines refer to each other in a loop")
+    top = open_section(folder / "engine.toml")
+    kind = top.take_str("kind", MODEL_KINDS)
+    if kind == "scaled":
+        return _load_scaled(folder, top, _seen + (folder,))
+    from .cycle.gexx_data import load_gexx
+    return load_gexx(folder, top)
+
+
+def _load_scaled(folder: Path, top: Section, seen: tuple[Path, ...]):
+    from .scaling import scale_engine
+    name = top.take_str("name")
+    base_ref = top.take_str("base")
+    base_dir = (folder / base_ref) if (folder / base_ref / "engine.toml").is_file() else base_ref
+    base = load_engine(base_dir, seen)
+    has_k, has_f = top.has("flow_factor"), top.has("rated_thrust_lbf")
+    if has_k == has_f:
+        raise top.fail("flow_factor", "give exactly one of flow_factor or rated_thrust_lbf")
+    k = top.take_float("flow_factor", 1e-3, 1e3) if has_k else None
+    f = top.take_float("rated_thrust_lbf", 1.0, 1e6) if has_f else None
+    mass_exp = top.take_float("mass_exponent", 0.0, 3.0) if top.has("mass_exponent") else 1.5
+    top.finish()
+    return scale_engine(base, name=name, flow_factor=k, rated_thrust_lbf=f,
+                        mass_exponent=mass_exp, base_name=str(base_ref))

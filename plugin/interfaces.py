@@ -1,0 +1,22 @@
+"""Value types exchanged between the engine models and their hosts."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True, slots=True)
+class EngineInputs:
+    """Everything an engine model needs from outside for one step.
+
+    lever: engine-native power lever (gexx: PLA, a corrected-speed demand in %, 70..100).
+    p2_psia, t2_degR: engine-face total pressure and temperature; pamb_psia: nozzle back pressure.
+    v0_ft_s: flight speed (ram drag). bleed_frac: customer bleed as a fraction of compressor flow.
+    """
+
+    lever: float
+    p2_psia: float
+    t2_degR: float
+    pamb_psia: float
+    v0_ft_s: float = 0.0
+    bleed_frac: float = 0.0
