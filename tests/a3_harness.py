@@ -29,14 +29,27 @@ def step_counts() -> list[int]:
 
 
 def printed_rows(history: list[dict]) -> list[dict]:
-    """Rows Table A3 prints, picked from a full step history (row 0 = initial state, row k =
-    end of step k) with the PLA of each record."""
+    """Rows Table A3 prints, picked from a full step history of the model.
+
+    The model's row 0 is the TIME0 evaluation; its row k is the end of its step k: the cycle
+    evaluated for GEXX iteration k - 1 (TIME0 put the speed back, so the model's step 1 evaluates
+    where iteration 0 does), with the fuel, A8 and VSV that evaluation used. MAIN prints an
+    iteration's evaluation beside the speed CLM has just integrated and the commands CNTRL has just
+    issued: those are the model's next row. Needs sum(steps) + 2 rows.
+    """
+    def printed(it: int, pla: float, rec: int) -> dict:
+        row = dict(history[it + 1], PLA=pla, phase=rec)
+        nxt = history[it + 2]
+        for key in ("n_rpm", "wf_pph", "a8_in2", "vsv_deg"):
+            row[key] = nxt[key]
+        return row
+
     rows = []
-    g = 0   # global step index of the last completed step
+    g = -1   # GEXX iteration last run (-1 = TIME0)
     for rec, ((_, pla), n) in enumerate(zip(RECORDS, step_counts())):
-        rows.append(dict(history[g], PLA=pla, phase=rec))
+        rows.append(printed(g, pla, rec))
         for it in range(n):
             g += 1
             if it % 10 == 0:
-                rows.append(dict(history[g], PLA=pla, phase=rec))
+                rows.append(printed(g, pla, rec))
     return rows

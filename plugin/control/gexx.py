@@ -11,6 +11,7 @@ from ..tables import fct
 
 @dataclass(frozen=True, slots=True)
 class GexxControl:
+    sample_period_s: float
     speed_err_gain: float
     speed_err_limit: float
     speed_rate_gain: float
@@ -31,6 +32,7 @@ class GexxControl:
     @staticmethod
     def from_section(s: Section) -> "GexxControl":
         c = GexxControl(
+            sample_period_s=s.take_float("sample_period_s", 1e-4, 1.0),
             speed_err_gain=s.take_float("speed_err_gain", 0, 10),
             speed_err_limit=s.take_float("speed_err_limit", 0, 10),
             speed_rate_gain=s.take_float("speed_rate_gain", 0, 10),

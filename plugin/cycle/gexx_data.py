@@ -65,6 +65,7 @@ def _ranges(s: Section) -> InputRanges:
 def load_gexx(folder: Path, top: Section) -> GexxEngine:
     name = top.take_str("name")
     native_dt = top.take_float("native_dt_s", 1e-4, 1.0)
+    max_step = top.take_float("max_step_s", 1e-4, 1.0)
     design_speed = top.take_float("design_speed_rpm", 1.0, 1e6)
     cgain = top.take_float("corrected_speed_gain", 1e-6, 10.0)
     files = top.section("files")
@@ -82,7 +83,7 @@ def load_gexx(folder: Path, top: Section) -> GexxEngine:
     sh = top.section("shaft")
     inst = top.section("installation")
     params = GexxParams(
-        name=name, native_dt_s=native_dt, design_speed_rpm=design_speed,
+        name=name, native_dt_s=native_dt, max_step_s=max_step, design_speed_rpm=design_speed,
         corrected_speed_gain=cgain, ranges=ranges,
         map_flow_factor=cf.take_float("map_flow_factor", 0.1, 10),
         corrected_flow_gain=cf.take_float("corrected_flow_gain", 0.1, 10),

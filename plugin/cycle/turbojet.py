@@ -66,6 +66,7 @@ class Scaling:
 class GexxParams:
     name: str
     native_dt_s: float
+    max_step_s: float
     design_speed_rpm: float
     corrected_speed_gain: float
     ranges: InputRanges
@@ -97,8 +98,16 @@ class GexxParams:
 
 @dataclass(frozen=True, slots=True)
 class GexxState:
+    """Engine state at the end of a step (time t).
+
+    n_rpm and tm_burner_degR are the states at t; ndot_rpm_s and qpc_btu_s their derivatives
+    evaluated at t, integrated at the start of the next step. The guesses, the station-7 volume
+    (already advanced over the next step, as the listing does) and the control commands are what
+    the next evaluation uses. ctrl_elapsed_s counts time since the last control update.
+    """
     n_rpm: float
     ndot_rpm_s: float
+    qpc_btu_s: float         # heat into the burner metal
     gh_guess: float          # GHHG
     hl41r_guess: float       # HL41RG
     p5q_guess: float         # P5QG = P5 / (P2 * W2RM)
@@ -110,6 +119,9 @@ class GexxState:
     a8_in2: float            # ZA8
     vsv_deg: float           # ZVSV2
     trb_idx: tuple[int, int, int, int, int]
+    p3q2: float = 0.0            # P3/P2 of the last evaluation (what the control measures)
+    ctrl_elapsed_s: float = 0.0  # time since the last control update
+    hold_speed: bool = False     # the next step keeps n_rpm (TIME0 puts the speed back)
 
 
 @dataclass(frozen=True, slots=True)
@@ -206,26 +218,53 @@ class GexxEngine:
 
     # ----------------------------------------------------------------- step
     def step(self, s: GexxState, inp: EngineInputs, dt_s: float) -> tuple[GexxState, GexxOutputs]:
-        """One engine step: cycle (CLM) then control (CNTRL)."""
-        new, out = self._cycle(s, inp, dt_s, False)
+        """One engine step from t to t + dt_s: speed and metal temperature are integrated over the
+        step with the derivatives evaluated at t, the control (CNTRL) acts at t + dt_s when its
+        sample period is due, and the cycle (CLM) is evaluated at t + dt_s with its commands.
+        Outputs are all at t + dt_s. At the native step this is the listing's CLM/CNTRL sequence.
+        A step longer than max_step_s is split into equal substeps (the control cannot act more
+        than once per cycle evaluation, and acting less often than its sample period would make
+        results depend on the host's rate)."""
         p = self.p
-        wf, a8 = p.control.step(inp.lever, dt_s, out.n_rpm * p.corrected_speed_gain
-                                / math.sqrt(inp.t2_degR), new.n_rpm, new.ndot_rpm_s,
-                                out.p3_psia / inp.p2_psia, new.wf_pph, new.a8_in2)
-        vsv = p.compressor.vsv.nominal_deg(new.n_rpm * p.corrected_speed_gain
-                                           / math.sqrt(inp.t2_degR))
-        new = replace(new, wf_pph=wf, a8_in2=a8, vsv_deg=vsv)
-        out = replace(out, wf_pph=wf, a8_in2=a8, vsv_deg=vsv)
-        return new, out
+        if dt_s > p.max_step_s * (1.0 + 1e-9):
+            n_sub = math.ceil(dt_s / p.max_step_s - 1e-9)
+            h = dt_s / n_sub
+            for _ in range(n_sub):
+                s, out = self._step(s, inp, h)
+            return s, out
+        return self._step(s, inp, dt_s)
 
-    def _cycle(self, s: GexxState, inp: EngineInputs, dt_s: float, init_volume: bool,
-               bisect: bool = False) -> tuple[GexxState, GexxOutputs]:
+    def _step(self, s: GexxState, inp: EngineInputs, dt_s: float) -> tuple[GexxState, GexxOutputs]:
+        p = self.p
+        n = s.n_rpm if s.hold_speed else s.n_rpm + s.ndot_rpm_s * dt_s
+        tm = s.tm_burner_degR + s.qpc_btu_s * dt_s * p.burner.soak_metal_gain \
+            / p.scaling.flow_factor ** p.scaling.mass_exponent
+        elapsed = s.ctrl_elapsed_s + dt_s
+        if elapsed >= p.control.sample_period_s - 1e-9:
+            s = self._control(s, inp, elapsed, n)
+            elapsed = 0.0
+        new, out = self._evaluate(n, tm, s, inp, dt_s, False, False)
+        return replace(new, ctrl_elapsed_s=elapsed), out
+
+    def _control(self, s: GexxState, inp: EngineInputs, ctrl_dt_s: float,
+                 n_rpm: float) -> GexxState:
+        """CNTRL over its sample period ctrl_dt_s at speed n_rpm; it measures P3/P2 and the speed
+        derivative of the last evaluation, as in the listing."""
+        p = self.p
+        pnrm = n_rpm * p.corrected_speed_gain / math.sqrt(inp.t2_degR)
+        wf, a8 = p.control.step(inp.lever, ctrl_dt_s, pnrm, n_rpm, s.ndot_rpm_s, s.p3q2,
+                                s.wf_pph, s.a8_in2)
+        return replace(s, wf_pph=wf, a8_in2=a8, vsv_deg=p.compressor.vsv.nominal_deg(pnrm))
+
+    def _evaluate(self, xnh: float, tm: float, s: GexxState, inp: EngineInputs, dt_s: float,
+                  init_volume: bool, bisect: bool) -> tuple[GexxState, GexxOutputs]:
+        """The cycle at speed xnh and metal temperature tm with the guesses, volume and commands
+        of s: derivatives, next guesses, the volume advanced over dt_s, and the outputs."""
         p = self.p
         gas = p.gas
         k = p.scaling.flow_factor
         loss_scale = 1.0 / (k * k)
         p2, t2, pamb = inp.p2_psia, inp.t2_degR, inp.pamb_psia
-        xnh = s.n_rpm
         rt2 = math.sqrt(t2)
         pnrm = xnh * p.corrected_speed_gain / rt2
         h2 = gas.h_air(t2)
@@ -247,9 +286,10 @@ class GexxEngine:
         w36 = w3 - (wc_nch + wc_ch) - bleed
         # burner with heat soak
         wfc = s.wf_pph / S_PER_H
-        t4, p4, w4, far4, qpc = p.burner.evaluate(w36, wfc, t3, p3, s.tm_burner_degR, loss_scale)
+        t4, p4, w4, far4, qpc = p.burner.evaluate(w36, wfc, t3, p3, tm, loss_scale)
         h4 = gas.h_products(t4, far4)
         p5 = s.p5q_guess * p2 * w2rm
+        p5_turb = p5
         # turbine
         w41 = w4 + wc_ch
         h41 = (w4 * h4 + wc_ch * h3) / w41
@@ -275,47 +315,43 @@ class GexxEngine:
         pw_acc = k * p.accessory_scale * xnh * xnh * (p.accessory_c2 + xnh * p.accessory_c3)
         j = p.inertia_slug_ft2 * k ** p.scaling.mass_exponent
         xnhdot = p.accel_const * (pw_t - pw_c - pw_acc) / (j * xnh)
-        # station-7 volume and nozzle, substepped
+        # station-7 volume and nozzle, substepped over the coming step
         w7, h7, p7 = s.w7_lbm_s, s.h7_btu_lbm, s.p7_psia
+        duct = p.exhaust_loss_coeff * loss_scale
+        if init_volume:      # the listing's first VD7 call: volume at the turbine-exit state
+            p7, h7, w7 = p5 - duct * w5 * w5 * t5 / p5, h5, w5
+        gas_noz = gas.t_from_hj_nozzle
+        t7 = gas.t_products(h7, wfc / (w7 - wfc), gas_noz)
+        noz = p.nozzle
+        fg = noz.gross_thrust(w7, t7, p7, gas.gamma_of_h(h7), pamb)
+        w7_now, p7_now, t7_now = w7, p7, t7
         n_sub = max(1, math.ceil(dt_s / p.volume.substep_max_s - 1e-9))
         cm, cce = p.volume.gains(dt_s / n_sub, k)
         gamma5 = gas.gamma_of_h(h5)
-        noz = p.nozzle
-        duct = p.exhaust_loss_coeff * loss_scale
         a8 = s.a8_in2
-        t7 = t5
         for _ in range(n_sub):
             dp57 = -duct * w5 * w5 * t5 / p5
-            if init_volume:
-                init_volume = False
-                p7, h7, w7 = p5 + dp57, h5, w5
             p5, w5, h7, p7 = volume_substep(gamma5, cm, cce, h5, p5, dp57, w5, w7, h7, p7)
-            far7 = wfc / (w7 - wfc)
-            t7 = gas.t_products(h7, far7, gas.t_from_hj_nozzle)
+            t7 = gas.t_products(h7, wfc / (w7 - wfc), gas_noz)
             w7 = w7 * (1.0 + noz.flow_relax * noz.flow_error(w7, t7, p7, a8, pamb))
-        # use-before-calculated guesses for the next step, and the explicit integrations
         new = GexxState(
-            n_rpm=xnh + xnhdot * dt_s,
-            ndot_rpm_s=xnhdot,
+            n_rpm=xnh, ndot_rpm_s=xnhdot, qpc_btu_s=qpc,
             gh_guess=s.gh_guess - p.turbine_gh_relax * ytff,
             hl41r_guess=s.hl41r_guess + p.turbine_loss_relax * yl41r,
-            p5q_guess=p5 / (p2 * w2rm),
-            tm_burner_degR=s.tm_burner_degR + qpc * dt_s * p.burner.soak_metal_gain
-            / k ** p.scaling.mass_exponent,
+            p5q_guess=p5 / (p2 * w2rm), tm_burner_degR=tm,
             w7_lbm_s=w7, h7_btu_lbm=h7, p7_psia=p7,
             wf_pph=s.wf_pph, a8_in2=s.a8_in2, vsv_deg=s.vsv_deg, trb_idx=idx,
+            p3q2=p3 / p2, ctrl_elapsed_s=s.ctrl_elapsed_s,
         )
-        fg = noz.gross_thrust(w7, t7, p7, gas.gamma_of_h(h7), pamb)
         ram = w2 * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
-        n_end = new.n_rpm
         out = GexxOutputs(
-            lever=inp.lever, phase="run", n_rpm=n_end, n_pct=100.0 * n_end / p.design_speed_rpm,
+            lever=inp.lever, phase="run", n_rpm=xnh, n_pct=100.0 * xnh / p.design_speed_rpm,
             ndot_rpm_s=xnhdot, pnrm_pct=pnrm, p3q2=p3q2, wf_pph=s.wf_pph, a8_in2=s.a8_in2,
             vsv_deg=s.vsv_deg, w2_lbm_s=w2, p3_psia=p3, t3_degR=t3, t4_degR=t4, t41_degR=t41,
-            p5_psia=p5, t5_degR=t5, w5_lbm_s=w41 + wc_nch, p7_psia=p7, t7_degR=t7, w7_lbm_s=w7,
-            bleed_lbm_s=bleed, pw_turbine_btu_s=pw_t, pw_compressor_btu_s=pw_c,
-            pw_accessory_btu_s=pw_acc, thrust_gross_lbf=fg, ram_drag_lbf=ram,
-            thrust_lbf=fg - ram,
+            p5_psia=p5_turb, t5_degR=t5, w5_lbm_s=w41 + wc_nch, p7_psia=p7_now, t7_degR=t7_now,
+            w7_lbm_s=w7_now, bleed_lbm_s=bleed, pw_turbine_btu_s=pw_t,
+            pw_compressor_btu_s=pw_c, pw_accessory_btu_s=pw_acc, thrust_gross_lbf=fg,
+            ram_drag_lbf=ram, thrust_lbf=fg - ram,
             off_map=off_map or pnrm > p.compressor.pnrm_max_pct,
         )
         return new, out
@@ -333,7 +369,7 @@ class GexxEngine:
 
         return GexxState(
             n_rpm=pla * math.sqrt(inp.t2_degR) / p.corrected_speed_gain, ndot_rpm_s=0.0,
-            gh_guess=tab(t.gh), hl41r_guess=tab(t.hl41r), p5q_guess=tab(t.p5q),
+            qpc_btu_s=0.0, gh_guess=tab(t.gh), hl41r_guess=tab(t.hl41r), p5q_guess=tab(t.p5q),
             tm_burner_degR=tab(t.tm_burner_degR) * theta, w7_lbm_s=0.0, h7_btu_lbm=0.0,
             p7_psia=0.0, wf_pph=k * inp.p2_psia * tab(t.wf_over_p2) * math.sqrt(theta),
             a8_in2=k * tab(t.a8_in2), vsv_deg=p.compressor.vsv.nominal_deg(pla),
@@ -344,54 +380,58 @@ class GexxEngine:
         cycle pass with the speed held, one control pass. Kept to reproduce Table A3; use
         ``initial_state`` for a converged steady state anywhere."""
         p = self.p
-        s = self._guess(replace(inp, t2_degR=inp.t2_degR))
-        s = replace(s, tm_burner_degR=fct(inp.lever, p.time0.pla0, p.time0.dpla,
-                                          p.time0.tm_burner_degR),
+        t = p.time0
+        s = replace(self._guess(inp),
+                    tm_burner_degR=fct(inp.lever, t.pla0, t.dpla, t.tm_burner_degR),
                     wf_pph=p.scaling.flow_factor * inp.p2_psia
-                    * fct(inp.lever, p.time0.pla0, p.time0.dpla, p.time0.wf_over_p2))
+                    * fct(inp.lever, t.pla0, t.dpla, t.wf_over_p2))
         n_hold = s.n_rpm
         dt = p.native_dt_s
-        first = True
+        new, out = self._evaluate(n_hold, s.tm_burner_degR, s, inp, dt, True, True)
         for _ in range(100):
-            ndot_prev = s.ndot_rpm_s
-            new, out = self._cycle(s, inp, dt, first, bisect=True)
-            first = False
-            pnrm = n_hold * p.corrected_speed_gain / math.sqrt(inp.t2_degR)
-            wf, a8 = p.control.step(inp.lever, dt, pnrm, n_hold, new.ndot_rpm_s,
-                                    out.p3_psia / inp.p2_psia, new.wf_pph, new.a8_in2)
-            vsv = p.compressor.vsv.nominal_deg(pnrm)
-            s = replace(new, n_rpm=n_hold, wf_pph=wf, a8_in2=a8, vsv_deg=vsv)
-            out = replace(out, n_rpm=n_hold, n_pct=100.0 * n_hold / p.design_speed_rpm,
-                          wf_pph=wf, a8_in2=a8, vsv_deg=vsv)
-            if abs(s.ndot_rpm_s - ndot_prev) < 1.0:
-                return s, out
-        raise RuntimeError("TIME0 zero-time balance not achieved after 100 iterations")
+            ndot_prev = new.ndot_rpm_s
+            if abs(ndot_prev) < 1.0:       # |XNHDOT - 0| < 1: converged on its first pass
+                break
+            # another pass: the listing integrates the metal temperature, holds the speed and
+            # runs the control before evaluating again
+            tm = new.tm_burner_degR + new.qpc_btu_s * dt * p.burner.soak_metal_gain \
+                / p.scaling.flow_factor ** p.scaling.mass_exponent
+            new, out = self._evaluate(n_hold, tm, self._control(new, inp, dt, n_hold), inp,
+                                      dt, False, True)
+            if abs(new.ndot_rpm_s - ndot_prev) < 1.0:
+                break
+        else:
+            raise RuntimeError("TIME0 zero-time balance not achieved after 100 iterations")
+        # TIME0 puts the speed back; its control pass is the first thing the next step does
+        # (ctrl_elapsed_s = 0 makes it due after one native step).
+        return replace(new, hold_speed=True, ctrl_elapsed_s=0.0), out
+
 
     _UNKNOWNS = ("n_rpm", "gh_guess", "hl41r_guess", "p5q_guess", "tm_burner_degR",
                  "w7_lbm_s", "h7_btu_lbm", "p7_psia", "wf_pph", "a8_in2")
 
-    def _state_of(self, x, t2_degR: float, idx) -> GexxState:
+    def _state_of(self, x, t2_degR: float) -> GexxState:
         p = self.p
         pnrm = x[0] * p.corrected_speed_gain / math.sqrt(t2_degR)
-        return GexxState(n_rpm=x[0], ndot_rpm_s=0.0, gh_guess=x[1], hl41r_guess=x[2],
-                         p5q_guess=x[3], tm_burner_degR=x[4], w7_lbm_s=x[5], h7_btu_lbm=x[6],
-                         p7_psia=x[7], wf_pph=x[8], a8_in2=x[9],
-                         vsv_deg=p.compressor.vsv.nominal_deg(pnrm), trb_idx=idx)
+        return GexxState(n_rpm=x[0], ndot_rpm_s=0.0, qpc_btu_s=0.0, gh_guess=x[1],
+                         hl41r_guess=x[2], p5q_guess=x[3], tm_burner_degR=x[4], w7_lbm_s=x[5],
+                         h7_btu_lbm=x[6], p7_psia=x[7], wf_pph=x[8], a8_in2=x[9],
+                         vsv_deg=p.compressor.vsv.nominal_deg(pnrm), trb_idx=(0, 0, 0, 0, 0))
 
     def _residuals(self, x, inp: EngineInputs, fixed: dict[int, float]):
         """Steady-state residuals: every state stationary under one step, both loops nulled."""
         p = self.p
         dt = p.native_dt_s
-        s = self._state_of(x, inp.t2_degR, (0, 0, 0, 0, 0))
-        new, out = self._cycle(s, inp, dt, False, bisect=True)
-        pnrm = new.n_rpm * p.corrected_speed_gain / math.sqrt(inp.t2_degR)
+        s = self._state_of(x, inp.t2_degR)
+        new, out = self._evaluate(x[0], x[4], s, inp, dt, False, True)
+        pnrm = out.pnrm_pct
         e_n, e_pr = p.control.errors(inp.lever, pnrm, new.n_rpm, new.ndot_rpm_s,
                                      out.p3_psia / inp.p2_psia)
         r = [new.ndot_rpm_s / 100.0,
              (new.gh_guess - s.gh_guess),
              (new.hl41r_guess - s.hl41r_guess) * 100.0,
              (new.p5q_guess - s.p5q_guess) / s.p5q_guess,
-             (new.tm_burner_degR - s.tm_burner_degR) / s.tm_burner_degR,
+             new.qpc_btu_s / out.w2_lbm_s / x[4],
              (new.w7_lbm_s - s.w7_lbm_s) / s.w7_lbm_s,
              (new.h7_btu_lbm - s.h7_btu_lbm) / s.h7_btu_lbm,
              (new.p7_psia - s.p7_psia) / s.p7_psia,
@@ -410,11 +450,10 @@ class GexxEngine:
                              "which this model does not have yet")
         p = self.p
         g = self._guess(inp)
-        first, _ = self._cycle(g, inp, p.native_dt_s, True)
+        first, _ = self._evaluate(g.n_rpm, g.tm_burner_degR, g, inp, p.native_dt_s, True, True)
         x = np.array([g.n_rpm, g.gh_guess, g.hl41r_guess, g.p5q_guess, g.tm_burner_degR,
                       first.w7_lbm_s, first.h7_btu_lbm, first.p7_psia, g.wf_pph, g.a8_in2])
         c = p.control
-        k = 8  # index of wf in x; 9 is a8
         limits = {8: (c.fuel_min_pph, c.fuel_max_pph), 9: (c.a8_min_in2, c.a8_max_in2)}
         fixed: dict[int, float] = {}
         for _ in range(3):
@@ -427,11 +466,10 @@ class GexxEngine:
                     moved = True
             if not moved:
                 break
-            x = self._newton(x, inp, fixed, tol)
-        del k
-        s = self._state_of(x, inp.t2_degR, (0, 0, 0, 0, 0))
-        new, out = self._cycle(s, inp, p.native_dt_s, False, bisect=True)
-        s = replace(s, trb_idx=new.trb_idx, ndot_rpm_s=new.ndot_rpm_s)
+        s = self._state_of(x, inp.t2_degR)
+        new, out = self._evaluate(x[0], x[4], s, inp, p.native_dt_s, False, True)
+        s = replace(s, trb_idx=new.trb_idx, ndot_rpm_s=new.ndot_rpm_s, qpc_btu_s=new.qpc_btu_s,
+                    p3q2=new.p3q2, ctrl_elapsed_s=0.0)
         return s, out
 
     def _newton(self, x, inp: EngineInputs, fixed: dict[int, float], tol: float):
