@@ -116,12 +116,7 @@ def apply(model, inp: EngineInputs, ev: Event) -> EngineInputs:
             if 0.0 <= ev.value <= 1.0 else _warn_throttle(model, inp, ev)
     if ev.key == "bleed":
         return replace(inp, bleed_frac=ev.value)
-    if ev.key in ("cutoff", "starter"):
-        if ev.value != 0.0:
-            raise UsageError(f"{ev.key}={ev.value:g}: {model.p.name} has no sub-idle regimes yet "
-                             "(start, shutdown and windmill come with the sub-idle models)")
-        return inp
-    return inp   # ignition: no effect on an engine that is burning
+    return inp   # cutoff=0, starter=0 (checked up front), ignition: no effect while burning
 
 
 def _warn_throttle(model, inp, ev):
@@ -177,6 +172,11 @@ def run(args) -> int:
         raise UsageError(f"--init off: {model.p.name} has no sub-idle regimes yet "
                          "(an engine at rest needs start, windmill and rundown models)")
     events = parse_events(args.at)
+    for ev in events:
+        if ev.key in ("cutoff", "starter") and ev.value != 0.0:
+            raise UsageError(f"--at {ev.time_s:g} {ev.key}={ev.value:g}: {model.p.name} has no "
+                             "sub-idle regimes yet (start, shutdown and windmill come with the "
+                             "sub-idle models)")
     base, where = ambient_inputs(args, model)
     inp = replace(base, lever=model.lever_default)
     # events at or before the first step's start set the initial condition

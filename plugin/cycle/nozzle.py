@@ -25,6 +25,7 @@ class Nozzle:
     subcrit_c1: float
     subcrit_c2: float
     flow_relax: float
+    cd_max: float
     thrust_coeff: float
 
     @staticmethod
@@ -39,6 +40,7 @@ class Nozzle:
             subcrit_c1=s.take_float("subcrit_c1", -10, 10),
             subcrit_c2=s.take_float("subcrit_c2", -10, 10),
             flow_relax=s.take_float("flow_relax", 0, 2),
+            cd_max=s.take_float("cd_max", 0.5, 1.0),
             thrust_coeff=s.take_float("thrust_coeff", 0.5, 1.0),
         )
         s.finish()
@@ -47,13 +49,27 @@ class Nozzle:
     def flow_error(self, w7: float, t7: float, p7: float, a8_in2: float, pamb: float) -> float:
         """YP8: relative excess of the available over the required pressure ratio."""
         pr = p7 / pamb
-        a8_eff = (self.cd_slope * (pr - 1.0) + self.cd_intercept) * a8_in2
+        a8_eff = self.discharge_coeff(pr) * a8_in2
         fp_ratio = w7 * math.sqrt(t7) / a8_eff / p7 / (self.crit_flow_a - self.crit_flow_b * t7)
         fps = pr * fp_ratio
         req = fps
         if fps <= self.choke_fps_a - self.choke_fps_b * t7:
             req = 1.0 - self.subcrit_c1 * fps + self.subcrit_c2 * fps * fps
         return (pr - req) / req
+
+    def discharge_coeff(self, pr: float) -> float:
+        cd = self.cd_slope * (pr - 1.0) + self.cd_intercept
+        return cd if cd < self.cd_max else self.cd_max
+
+    def area_for_flow(self, w7: float, t7: float, p7: float, pamb: float) -> float:
+        """Geometric area (in2) at which flow_error is zero for this flow and pressure ratio."""
+        pr = p7 / pamb
+        c1, c2 = self.subcrit_c1, self.subcrit_c2
+        fps = (c1 + math.sqrt(c1 * c1 - 4.0 * c2 * (1.0 - pr))) / (2.0 * c2)   # unchoked root
+        if fps > self.choke_fps_a - self.choke_fps_b * t7:
+            fps = pr                                                          # choked
+        a8_eff = w7 * math.sqrt(t7) / p7 / (self.crit_flow_a - self.crit_flow_b * t7) * pr / fps
+        return a8_eff / self.discharge_coeff(pr)
 
     def gross_thrust(self, w7: float, t7: float, p7: float, gamma: float, pamb: float) -> float:
         """Gross thrust (lbf) of a convergent nozzle passing w7 (lbm/s) at total T7, P7."""

@@ -325,8 +325,8 @@ class GexxEngine:
         noz = p.nozzle
         fg = noz.gross_thrust(w7, t7, p7, gas.gamma_of_h(h7), pamb)
         w7_now, p7_now, t7_now = w7, p7, t7
-        n_sub = max(1, math.ceil(dt_s / p.volume.substep_max_s - 1e-9))
-        cm, cce = p.volume.gains(dt_s / n_sub, k)
+        n_sub = math.ceil(dt_s / p.volume.substep_max_s - 1e-9)   # 0 for dt_s = 0: no volume step
+        cm, cce = p.volume.gains(dt_s / max(n_sub, 1), k)
         gamma5 = gas.gamma_of_h(h5)
         a8 = s.a8_in2
         for _ in range(n_sub):
@@ -352,7 +352,8 @@ class GexxEngine:
             w7_lbm_s=w7_now, bleed_lbm_s=bleed, pw_turbine_btu_s=pw_t,
             pw_compressor_btu_s=pw_c, pw_accessory_btu_s=pw_acc, thrust_gross_lbf=fg,
             ram_drag_lbf=ram, thrust_lbf=fg - ram,
-            off_map=off_map or pnrm > p.compressor.pnrm_max_pct,
+            off_map=off_map or pnrm > p.compressor.pnrm_max_pct
+            or p7_now / pamb > (noz.cd_max - noz.cd_intercept) / noz.cd_slope + 1.0,
         )
         return new, out
 
@@ -423,7 +424,10 @@ class GexxEngine:
         p = self.p
         dt = p.native_dt_s
         s = self._state_of(x, inp.t2_degR)
-        new, out = self._evaluate(x[0], x[4], s, inp, dt, False, True)
+        try:
+            new, out = self._evaluate(x[0], x[4], s, inp, dt, False, True)
+        except (ValueError, ZeroDivisionError, OverflowError):
+            return np.full(len(x), np.inf), None     # off every map: the line search backs off
         pnrm = out.pnrm_pct
         e_n, e_pr = p.control.errors(inp.lever, pnrm, new.n_rpm, new.ndot_rpm_s,
                                      out.p3_psia / inp.p2_psia)
@@ -450,9 +454,12 @@ class GexxEngine:
                              "which this model does not have yet")
         p = self.p
         g = self._guess(inp)
-        first, _ = self._evaluate(g.n_rpm, g.tm_burner_degR, g, inp, p.native_dt_s, True, True)
+        # volume at the turbine-exit state of the guess, nozzle area that passes its flow
+        _, o = self._evaluate(g.n_rpm, g.tm_burner_degR, g, inp, 0.0, True, True)
+        a8 = p.nozzle.area_for_flow(o.w7_lbm_s, o.t7_degR, o.p7_psia, inp.pamb_psia)
+        h7 = p.gas.h_products(o.t5_degR, o.wf_pph / S_PER_H / (o.w5_lbm_s - o.wf_pph / S_PER_H))
         x = np.array([g.n_rpm, g.gh_guess, g.hl41r_guess, g.p5q_guess, g.tm_burner_degR,
-                      first.w7_lbm_s, first.h7_btu_lbm, first.p7_psia, g.wf_pph, g.a8_in2])
+                      o.w7_lbm_s, h7, o.p7_psia, g.wf_pph, a8])
         c = p.control
         limits = {8: (c.fuel_min_pph, c.fuel_max_pph), 9: (c.a8_min_in2, c.a8_max_in2)}
         fixed: dict[int, float] = {}

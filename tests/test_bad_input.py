@@ -1,0 +1,103 @@
+"""Bad input: out-of-range inputs are clamped with a warning naming the limit; malformed engine data
+and bad options are refused with exit status 2 and a message naming file and key, no traceback."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+
+from conftest import ROOT, csv_rows, run_cli
+
+
+def test_out_of_range_inputs_are_clamped_and_warned():
+    proc = run_cli("engine", "gexx", "--p2-psia", "40", "--t2-degR", "300", "--pamb-psia", "0.5",
+                   "--at", "0", "pla=120", "bleed=0.3", "--until", "0.1", "--csv", "-")
+    err = proc.stderr
+    for text in ("pla = 120 exceeds the maximum 100", "p2 = 40 psia exceeds the maximum 36 psia",
+                 "t2 = 300 degR is below the minimum 390 degR",
+                 "pamb = 0.5 psia is below the minimum 1 psia",
+                 "bleed = 0.3 exceeds the maximum 0.1"):
+        assert text in err, err
+    rows = csv_rows(proc.stdout)
+    assert float(rows[0]["pla"]) == 100.0
+    assert float(rows[0]["p2_psia"]) == 36.0
+    assert float(rows[0]["t2_degR"]) == 390.0
+    assert float(rows[0]["pamb_psia"]) == 1.0
+    assert abs(float(rows[0]["bleed_lbm_s"]) - 0.1 * float(rows[0]["w2_lbm_s"])) < 1e-6
+    assert len(rows) == 6
+
+
+def test_lever_clamped_mid_run_warns_once():
+    proc = run_cli("engine", "gexx", "--at", "0.04", "pla=60", "--at", "0.08", "pla=50",
+                   "--until", "0.1", "--csv", "-")
+    assert proc.stderr.count("is below the minimum 70; set to 70") == 2   # one per distinct value
+    rows = csv_rows(proc.stdout)
+    assert {float(r["pla"]) for r in rows[3:]} == {70.0}
+
+
+def copy_gexx(tmp_path):
+    dst = tmp_path / "broken"
+    shutil.copytree(ROOT / "engines" / "gexx", dst)
+    return dst
+
+
+def edit(path, old, new):
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+
+
+@pytest.mark.parametrize("file,old,new,expect", [
+    ("engine.toml", "inertia_slug_ft2 = 1.87", "inertia_slug_ft2 = -1.87",
+     "key 'shaft.inertia_slug_ft2': -1.87 is outside the allowed range"),
+    ("engine.toml", "inertia_slug_ft2 = 1.87", "inertia_slugft2 = 1.87",
+     "key 'shaft.inertia_slug_ft2': missing"),
+    ("engine.toml", "[nozzle]", "[nozzle]\nthrust_coef = 0.98",
+     "key 'nozzle.thrust_coef': unknown key"),
+    ("compressor.toml", "wqn = [0.213, ", "wqn = [",
+     "key 'xm_ll': expected 14 values, got 15"),
+    ("turbine.toml", "x = [26.4, 52.8, 79.2", "x = [26.4, 79.2, 52.8",
+     "key 'flow_vs_speed.x': values must be strictly increasing"),
+    ("control.toml", "fuel_min_pph = 200.0", "fuel_min_pph = \"200\"",
+     "key 'fuel_min_pph': expected a number"),
+    ("gas.toml", "gamma_dh = 100.0", "gamma_dh = 100.0\ngamma_dh = 1.0", "not valid TOML"),
+])
+def test_malformed_engine_data_is_refused(tmp_path, file, old, new, expect):
+    folder = copy_gexx(tmp_path)
+    edit(folder / file, old, new)
+    proc = run_cli("engine", str(folder), check=False)
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert str(folder / file) in proc.stderr
+    assert expect in proc.stderr, proc.stderr
+
+
+def test_missing_file_named(tmp_path):
+    folder = copy_gexx(tmp_path)
+    (folder / "turbine.toml").unlink()
+    proc = run_cli("engine", str(folder), check=False)
+    assert proc.returncode == 2 and "files.turbine" in proc.stderr and "not found" in proc.stderr
+
+
+@pytest.mark.parametrize("args,expect", [
+    (["engine", "no-such-engine"], "no engine.toml there"),
+    (["engine", "gexx", "--at", "1", "pla"], "is not KEY=VALUE"),
+    (["engine", "gexx", "--at", "soon", "pla=70"], "is not a time"),
+    (["engine", "gexx", "--at", "1", "thrust=5"], "is not KEY=VALUE"),
+    (["engine", "gexx", "--at", "1", "pla=fast"], "is not a number"),
+    (["engine", "gexx", "--dt", "0"], "--dt 0.0: must be between"),
+    (["engine", "gexx", "--every", "0"], "--every 0: must be 1 or more"),
+    (["engine", "gexx", "--alt-ft", "1000", "--p2-psia", "14"], "not both"),
+    (["engine", "gexx", "--alt-ft", "200000"], "outside the standard atmosphere"),
+    (["engine", "gexx", "--model", "tf"], "not available yet"),
+    (["engine", "gexx", "--init", "off"], "no sub-idle regimes yet"),
+    (["engine", "gexx", "--at", "1", "cutoff=1"], "no sub-idle regimes yet"),
+    (["engine", "gexx", "--model", "piston"], "invalid choice"),
+    (["engine", "gexx", "--until", "ten"], "invalid float value"),
+])
+def test_bad_options_exit_2_without_traceback(args, expect):
+    proc = run_cli(*args, check=False)
+    assert proc.returncode == 2, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert expect in proc.stderr, proc.stderr
