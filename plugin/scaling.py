@@ -38,5 +38,6 @@ def scale_engine(base, *, name: str, flow_factor: float | None, rated_thrust_lbf
     from .cycle.turbojet import Scaling
     params = replace(p, name=name, control=p.control.scaled(flow_factor),
                      scaling=Scaling(flow_factor=flow_factor, mass_exponent=mass_exponent,
-                                     base_engine=base_name))
+                                     base_engine=base_name,
+                                     mass_factor=flow_factor ** mass_exponent))
     return type(base)(params)

@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..config import Section
-from ..gas_math import cubic
 from ..tables import fct
 
 
@@ -46,21 +45,25 @@ class GasModel:
         s.finish()
         return g
 
+    # the cubics are written out (not cubic()) because they sit on the step's hot path
     def h_air(self, t_degR: float) -> float:
-        return cubic(self.air_h_from_t, t_degR)
+        c = self.air_h_from_t
+        return ((c[3] * t_degR + c[2]) * t_degR + c[1]) * t_degR + c[0]
 
     def t_air(self, h_btu_lbm: float) -> float:
-        return cubic(self.air_t_from_h, h_btu_lbm)
+        c = self.air_t_from_h
+        return ((c[3] * h_btu_lbm + c[2]) * h_btu_lbm + c[1]) * h_btu_lbm + c[0]
 
     def h_products(self, t_degR: float, far: float) -> float:
         """Enthalpy of products at fuel-air ratio far (lines 1523-1525)."""
+        c = self.products_hj_from_t
         return (1.0 + self.shift_gain * (t_degR + self.shift_offset_degR) * far) \
-            * cubic(self.products_hj_from_t, t_degR)
+            * (((c[3] * t_degR + c[2]) * t_degR + c[1]) * t_degR + c[0])
 
-    def t_products(self, h_btu_lbm: float, far: float, coeffs: tuple[float, ...]) -> float:
-        """Temperature of products from enthalpy, with the station's copy of the fit."""
+    def t_products(self, h_btu_lbm: float, far: float, c: tuple[float, ...]) -> float:
+        """Temperature of products from enthalpy, with the station's copy of the fit c."""
         hj = (1.0 - self.strip_gain * (h_btu_lbm + self.strip_offset) * far) * h_btu_lbm
-        return cubic(coeffs, hj)
+        return ((c[3] * hj + c[2]) * hj + c[1]) * hj + c[0]
 
     def gamma_of_h(self, h_btu_lbm: float) -> float:
         return fct(h_btu_lbm, self.gamma_h0, self.gamma_dh, self.gamma)

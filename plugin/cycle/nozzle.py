@@ -1,8 +1,9 @@
-"""Convergent nozzle: flow balance (GEXX lines 1583-1593) and gross thrust.
+"""Convergent nozzle: data of the GEXX flow balance, its inverse, and gross thrust.
 
-``flow_error`` is the seed's nozzle continuity check: the pressure ratio the nozzle needs to pass W7
-through the effective area against the one it has. ``gross_thrust`` is not in GEXX: momentum plus
-pressure thrust of a convergent nozzle, choked or not, times a thrust coefficient.
+The flow balance itself (the pressure ratio the nozzle needs to pass W7 through its effective area
+against the one it has, lines 1583-1593) runs inside the exhaust volume's substep loop
+(volume.exhaust_substeps). ``area_for_flow`` is its inverse. ``gross_thrust`` is not in GEXX:
+momentum plus pressure thrust of a convergent nozzle, choked or not, times a thrust coefficient.
 """
 
 from __future__ import annotations
@@ -45,17 +46,6 @@ class Nozzle:
         )
         s.finish()
         return n
-
-    def flow_error(self, w7: float, t7: float, p7: float, a8_in2: float, pamb: float) -> float:
-        """YP8: relative excess of the available over the required pressure ratio."""
-        pr = p7 / pamb
-        a8_eff = self.discharge_coeff(pr) * a8_in2
-        fp_ratio = w7 * math.sqrt(t7) / a8_eff / p7 / (self.crit_flow_a - self.crit_flow_b * t7)
-        fps = pr * fp_ratio
-        req = fps
-        if fps <= self.choke_fps_a - self.choke_fps_b * t7:
-            req = 1.0 - self.subcrit_c1 * fps + self.subcrit_c2 * fps * fps
-        return (pr - req) / req
 
     def discharge_coeff(self, pr: float) -> float:
         cd = self.cd_slope * (pr - 1.0) + self.cd_intercept

@@ -5,13 +5,15 @@ guesses: compressor operating parameter GH, turbine loss HL41R and turbine-exit 
 each relaxed once per step from the mismatch it caused) followed by the control CNTRL. Shaft speed and
 burner metal temperature are integrated explicitly (Eq. 2, Eq. 3); the station-7 volume is substepped.
 
-State, inputs and outputs are immutable values; ``step`` is pure.
+State, inputs and outputs are immutable values; ``step`` is pure. State and outputs, built every
+step, are NamedTuples: as immutable as frozen dataclasses and several times cheaper to build.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -24,7 +26,7 @@ from .compressor import CompressorMap
 from .gas import GasModel
 from .nozzle import Nozzle
 from .turbine import TurbineMap
-from .volume import Volume, volume_substep
+from .volume import Volume, exhaust_substeps
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,6 +62,7 @@ class Scaling:
     flow_factor: float = 1.0
     mass_exponent: float = 1.5
     base_engine: str = ""
+    mass_factor: float = 1.0     # flow_factor ** mass_exponent (inertia, metal heat capacity)
 
 
 @dataclass(frozen=True, slots=True)
@@ -96,8 +99,7 @@ class GexxParams:
     scaling: Scaling = Scaling()
 
 
-@dataclass(frozen=True, slots=True)
-class GexxState:
+class GexxState(NamedTuple):
     """Engine state at the end of a step (time t).
 
     n_rpm and tm_burner_degR are the states at t; ndot_rpm_s and qpc_btu_s their derivatives
@@ -124,8 +126,7 @@ class GexxState:
     hold_speed: bool = False     # the next step keeps n_rpm (TIME0 puts the speed back)
 
 
-@dataclass(frozen=True, slots=True)
-class GexxOutputs:
+class GexxOutputs(NamedTuple):
     lever: float
     phase: str
     n_rpm: float
@@ -238,28 +239,33 @@ class GexxEngine:
         p = self.p
         n = s.n_rpm if s.hold_speed else s.n_rpm + s.ndot_rpm_s * dt_s
         tm = s.tm_burner_degR + s.qpc_btu_s * dt_s * p.burner.soak_metal_gain \
-            / p.scaling.flow_factor ** p.scaling.mass_exponent
+            / p.scaling.mass_factor
         elapsed = s.ctrl_elapsed_s + dt_s
+        cmd = (s.wf_pph, s.a8_in2, s.vsv_deg)
         if elapsed >= p.control.sample_period_s - 1e-9:
-            s = self._control(s, inp, elapsed, n)
+            cmd = self._control(s, inp, elapsed, n)
             elapsed = 0.0
-        new, out = self._evaluate(n, tm, s, inp, dt_s, False, False)
-        return replace(new, ctrl_elapsed_s=elapsed), out
+        return self._evaluate(n, tm, s, inp, dt_s, False, False, cmd, elapsed)
 
     def _control(self, s: GexxState, inp: EngineInputs, ctrl_dt_s: float,
-                 n_rpm: float) -> GexxState:
+                 n_rpm: float) -> tuple[float, float, float]:
         """CNTRL over its sample period ctrl_dt_s at speed n_rpm; it measures P3/P2 and the speed
-        derivative of the last evaluation, as in the listing."""
+        derivative of the last evaluation, as in the listing. Returns (fuel pph, A8, VSV)."""
         p = self.p
         pnrm = n_rpm * p.corrected_speed_gain / math.sqrt(inp.t2_degR)
         wf, a8 = p.control.step(inp.lever, ctrl_dt_s, pnrm, n_rpm, s.ndot_rpm_s, s.p3q2,
                                 s.wf_pph, s.a8_in2)
-        return replace(s, wf_pph=wf, a8_in2=a8, vsv_deg=p.compressor.vsv.nominal_deg(pnrm))
+        return wf, a8, p.compressor.vsv.nominal_deg(pnrm)
 
     def _evaluate(self, xnh: float, tm: float, s: GexxState, inp: EngineInputs, dt_s: float,
-                  init_volume: bool, bisect: bool) -> tuple[GexxState, GexxOutputs]:
-        """The cycle at speed xnh and metal temperature tm with the guesses, volume and commands
-        of s: derivatives, next guesses, the volume advanced over dt_s, and the outputs."""
+                  init_volume: bool, bisect: bool, cmd: tuple[float, float, float] | None = None,
+                  ctrl_elapsed_s: float | None = None) -> tuple[GexxState, GexxOutputs]:
+        """The cycle at speed xnh and metal temperature tm with the guesses and volume of s and
+        the commands cmd = (fuel pph, A8, VSV), s's own by default: derivatives, next guesses, the
+        volume advanced over dt_s, and the outputs."""
+        wf_pph, a8_in2, vsv_deg = (s.wf_pph, s.a8_in2, s.vsv_deg) if cmd is None else cmd
+        if ctrl_elapsed_s is None:
+            ctrl_elapsed_s = s.ctrl_elapsed_s
         p = self.p
         gas = p.gas
         k = p.scaling.flow_factor
@@ -270,7 +276,7 @@ class GexxEngine:
         h2 = gas.h_air(t2)
         rni = p2 * (t2 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t2 * t2)
         # compressor
-        p3q2, w2rm, hrm2 = p.compressor.evaluate(s.gh_guess, pnrm, s.vsv_deg, rni, 1.0, 1.0)
+        p3q2, w2rm, hrm2 = p.compressor.evaluate(s.gh_guess, pnrm, vsv_deg, rni, 1.0, 1.0)
         w2r = p.map_flow_factor * w2rm
         dh3 = hrm2 * t2
         h3 = h2 + dh3
@@ -285,7 +291,7 @@ class GexxEngine:
         bleed = inp.bleed_frac * w3
         w36 = w3 - (wc_nch + wc_ch) - bleed
         # burner with heat soak
-        wfc = s.wf_pph / S_PER_H
+        wfc = wf_pph / S_PER_H
         t4, p4, w4, far4, qpc = p.burner.evaluate(w36, wfc, t3, p3, tm, loss_scale)
         h4 = gas.h_products(t4, far4)
         p5 = s.p5q_guess * p2 * w2rm
@@ -313,7 +319,7 @@ class GexxEngine:
         # shaft power balance (Eq. 2)
         pw_t = w41 * dh41
         pw_acc = k * p.accessory_scale * xnh * xnh * (p.accessory_c2 + xnh * p.accessory_c3)
-        j = p.inertia_slug_ft2 * k ** p.scaling.mass_exponent
+        j = p.inertia_slug_ft2 * p.scaling.mass_factor
         xnhdot = p.accel_const * (pw_t - pw_c - pw_acc) / (j * xnh)
         # station-7 volume and nozzle, substepped over the coming step
         w7, h7, p7 = s.w7_lbm_s, s.h7_btu_lbm, s.p7_psia
@@ -327,27 +333,22 @@ class GexxEngine:
         w7_now, p7_now, t7_now = w7, p7, t7
         n_sub = math.ceil(dt_s / p.volume.substep_max_s - 1e-9)   # 0 for dt_s = 0: no volume step
         cm, cce = p.volume.gains(dt_s / max(n_sub, 1), k)
-        gamma5 = gas.gamma_of_h(h5)
-        a8 = s.a8_in2
-        for _ in range(n_sub):
-            dp57 = -duct * w5 * w5 * t5 / p5
-            p5, w5, h7, p7 = volume_substep(gamma5, cm, cce, h5, p5, dp57, w5, w7, h7, p7)
-            t7 = gas.t_products(h7, wfc / (w7 - wfc), gas_noz)
-            w7 = w7 * (1.0 + noz.flow_relax * noz.flow_error(w7, t7, p7, a8, pamb))
+        p5, w5, h7, p7, w7 = exhaust_substeps(cm, cce, n_sub, gas.gamma_of_h(h5), h5, p5, w5, t5,
+                                              duct, wfc, w7, h7, p7, a8_in2, pamb, noz, gas)
         new = GexxState(
             n_rpm=xnh, ndot_rpm_s=xnhdot, qpc_btu_s=qpc,
             gh_guess=s.gh_guess - p.turbine_gh_relax * ytff,
             hl41r_guess=s.hl41r_guess + p.turbine_loss_relax * yl41r,
             p5q_guess=p5 / (p2 * w2rm), tm_burner_degR=tm,
             w7_lbm_s=w7, h7_btu_lbm=h7, p7_psia=p7,
-            wf_pph=s.wf_pph, a8_in2=s.a8_in2, vsv_deg=s.vsv_deg, trb_idx=idx,
-            p3q2=p3 / p2, ctrl_elapsed_s=s.ctrl_elapsed_s,
+            wf_pph=wf_pph, a8_in2=a8_in2, vsv_deg=vsv_deg, trb_idx=idx,
+            p3q2=p3 / p2, ctrl_elapsed_s=ctrl_elapsed_s,
         )
         ram = w2 * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
         out = GexxOutputs(
             lever=inp.lever, phase="run", n_rpm=xnh, n_pct=100.0 * xnh / p.design_speed_rpm,
-            ndot_rpm_s=xnhdot, pnrm_pct=pnrm, p3q2=p3q2, wf_pph=s.wf_pph, a8_in2=s.a8_in2,
-            vsv_deg=s.vsv_deg, w2_lbm_s=w2, p3_psia=p3, t3_degR=t3, t4_degR=t4, t41_degR=t41,
+            ndot_rpm_s=xnhdot, pnrm_pct=pnrm, p3q2=p3q2, wf_pph=wf_pph, a8_in2=a8_in2,
+            vsv_deg=vsv_deg, w2_lbm_s=w2, p3_psia=p3, t3_degR=t3, t4_degR=t4, t41_degR=t41,
             p5_psia=p5_turb, t5_degR=t5, w5_lbm_s=w41 + wc_nch, p7_psia=p7_now, t7_degR=t7_now,
             w7_lbm_s=w7_now, bleed_lbm_s=bleed, pw_turbine_btu_s=pw_t,
             pw_compressor_btu_s=pw_c, pw_accessory_btu_s=pw_acc, thrust_gross_lbf=fg,
@@ -382,7 +383,7 @@ class GexxEngine:
         ``initial_state`` for a converged steady state anywhere."""
         p = self.p
         t = p.time0
-        s = replace(self._guess(inp),
+        s = self._guess(inp)._replace(
                     tm_burner_degR=fct(inp.lever, t.pla0, t.dpla, t.tm_burner_degR),
                     wf_pph=p.scaling.flow_factor * inp.p2_psia
                     * fct(inp.lever, t.pla0, t.dpla, t.wf_over_p2))
@@ -396,16 +397,16 @@ class GexxEngine:
             # another pass: the listing integrates the metal temperature, holds the speed and
             # runs the control before evaluating again
             tm = new.tm_burner_degR + new.qpc_btu_s * dt * p.burner.soak_metal_gain \
-                / p.scaling.flow_factor ** p.scaling.mass_exponent
-            new, out = self._evaluate(n_hold, tm, self._control(new, inp, dt, n_hold), inp,
-                                      dt, False, True)
+                / p.scaling.mass_factor
+            new, out = self._evaluate(n_hold, tm, new, inp, dt, False, True,
+                                      self._control(new, inp, dt, n_hold))
             if abs(new.ndot_rpm_s - ndot_prev) < 1.0:
                 break
         else:
             raise RuntimeError("TIME0 zero-time balance not achieved after 100 iterations")
         # TIME0 puts the speed back; its control pass is the first thing the next step does
         # (ctrl_elapsed_s = 0 makes it due after one native step).
-        return replace(new, hold_speed=True, ctrl_elapsed_s=0.0), out
+        return new._replace(hold_speed=True, ctrl_elapsed_s=0.0), out
 
 
     _UNKNOWNS = ("n_rpm", "gh_guess", "hl41r_guess", "p5q_guess", "tm_burner_degR",
@@ -475,7 +476,7 @@ class GexxEngine:
                 break
         s = self._state_of(x, inp.t2_degR)
         new, out = self._evaluate(x[0], x[4], s, inp, p.native_dt_s, False, True)
-        s = replace(s, trb_idx=new.trb_idx, ndot_rpm_s=new.ndot_rpm_s, qpc_btu_s=new.qpc_btu_s,
+        s = s._replace(trb_idx=new.trb_idx, ndot_rpm_s=new.ndot_rpm_s, qpc_btu_s=new.qpc_btu_s,
                     p3q2=new.p3q2, ctrl_elapsed_s=0.0)
         return s, out
 

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import math
+
 from ..config import Section
 
 
@@ -40,26 +42,61 @@ class Volume:
         return cm, cce
 
 
-def volume_substep(gamma: float, cm: float, cce: float, h5: float, p5: float, dp57: float,
-                   w5: float, w7: float, h7: float, p7: float):
-    """One VD7 substep. Returns (P5, W5, H7, P7) with P5 and W5 as VD7 leaves them."""
-    p1 = p5 + dp57
+def exhaust_substeps(vol_cm: float, vol_cce: float, n_sub: int, gamma: float, h5: float,
+                     p5: float, w5: float, t5: float, duct_coeff: float, wfc: float,
+                     w7: float, h7: float, p7: float, a8_in2: float, pamb: float,
+                     noz, gas) -> tuple[float, float, float, float, float]:
+    """n_sub substeps of the station-7 volume (VD7/VDPHXX, errata #10) discharging through the
+    nozzle, whose flow W7 is relaxed each substep toward the nozzle's own flow balance (lines
+    1571-1593, errata #9). Returns (P5, W5, H7, P7, W7) as the listing leaves them.
+
+    Inlined on purpose: this loop is most of the engine's step cost.
+    """
     qgm = 1.0 / gamma
-    ce = (gamma - 1.0) * cce
-    dcm = cm * ce
-    whn3 = w7 * h7
-    dp_act = ce * (w5 * h5 - whn3)
-    p5 = p5 + dp_act - (p1 - p7)
-    # VDPHXX (errata #10)
-    wn = w5 + dcm * whn3 + cm * dp_act
-    if wn < 0.0:
-        wn = wn / (1.0 + dcm * h7)
-        whn = wn * h7
-    elif wn == 0.0:
-        whn = 0.0
-    else:
-        wn = wn / (1.0 + dcm * h5)
-        whn = wn * h5
-    h7n = h7 + ce * h7 * (whn - whn3 - qgm * h7 * (wn - w7)) / p7
-    p7n = p7 + ce * (whn - whn3)
-    return p5, wn + wn - w5, h7n, p7n
+    ce = (gamma - 1.0) * vol_cce
+    dcm = vol_cm * ce
+    cm = vol_cm
+    tc = gas.t_from_hj_nozzle
+    c0, c1, c2, c3 = tc[0], tc[1], tc[2], tc[3]
+    sg, so = gas.strip_gain, gas.strip_offset
+    cd_s, cd_i, cd_max = noz.cd_slope, noz.cd_intercept, noz.cd_max
+    fa, fb = noz.crit_flow_a, noz.crit_flow_b
+    ha, hb = noz.choke_fps_a, noz.choke_fps_b
+    s1, s2 = noz.subcrit_c1, noz.subcrit_c2
+    relax = noz.flow_relax
+    sqrt = math.sqrt
+    duct_t5 = -duct_coeff * t5
+    for _ in range(n_sub):
+        dp57 = duct_t5 * w5 * w5 / p5
+        # VD7: volume pressure change from the energy balance, inlet pressure made consistent
+        whn3 = w7 * h7
+        dp_act = ce * (w5 * h5 - whn3)
+        p5 = p5 + dp_act - (p5 + dp57 - p7)
+        # VDPHXX: inlet flow from the momentum balance, then enthalpy and pressure
+        wn = w5 + dcm * whn3 + cm * dp_act
+        if wn < 0.0:
+            wn = wn / (1.0 + dcm * h7)
+            whn = wn * h7
+        elif wn == 0.0:
+            whn = 0.0
+        else:
+            wn = wn / (1.0 + dcm * h5)
+            whn = wn * h5
+        h7n = h7 + ce * h7 * (whn - whn3 - qgm * h7 * (wn - w7)) / p7
+        p7 = p7 + ce * (whn - whn3)
+        h7 = h7n
+        w5 = wn + wn - w5
+        # nozzle temperature and flow balance (YP8)
+        far7 = wfc / (w7 - wfc)
+        hj = (1.0 - sg * (h7 + so) * far7) * h7
+        t7 = ((c3 * hj + c2) * hj + c1) * hj + c0
+        pr = p7 / pamb
+        cd = cd_s * (pr - 1.0) + cd_i
+        if cd > cd_max:
+            cd = cd_max
+        fps = pr * (w7 * sqrt(t7) / (cd * a8_in2) / p7 / (fa - fb * t7))
+        req = fps
+        if fps <= ha - hb * t7:
+            req = 1.0 - s1 * fps + s2 * fps * fps
+        w7 = w7 * (1.0 + relax * ((pr - req) / req))
+    return p5, w5, h7, p7, w7
