@@ -1,0 +1,68 @@
+"""The engine command line as a user runs it: CSV layout, keys, the README's commands, bench."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT, csv_rows, run_cli
+
+
+def test_csv_rows_and_times():
+    proc = run_cli("engine", "gexx", "--dt", "0.01", "--until", "1", "--every", "5",
+                   "--at", "0", "throttle=1", "--at", "0.5", "throttle=0.5", "--csv", "-")
+    rows = csv_rows(proc.stdout)
+    assert [float(r["time_s"]) for r in rows] == pytest.approx([0.05 * k for k in range(21)])
+    for col in ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct", "thrust_lbf",
+                "fuel_flow_pph", "egt_degR", "pnrm_pct", "p3q2", "wf_pph", "a8_in2", "vsv_deg",
+                "n_rpm", "ndot_rpm_s", "p3_psia", "w2_lbm_s"):
+        assert col in rows[0]
+    assert float(rows[0]["pla"]) == 100.0 and float(rows[-1]["pla"]) == 85.0
+    assert float(rows[-1]["throttle_norm"]) == 0.5
+    assert rows[0]["n1_pct"] == rows[0]["n2_pct"]
+    assert float(rows[0]["n1_pct"]) == pytest.approx(100.0 * float(rows[0]["n_rpm"]) / 11652.0)
+    assert {r["phase"] for r in rows} == {"run"}
+    # the lever step at 0.5 s decelerates the engine; thrust falls
+    assert float(rows[-1]["thrust_lbf"]) < float(rows[10]["thrust_lbf"]) - 50.0
+
+
+def test_summary_and_file_output(tmp_path):
+    out = tmp_path / "run.csv"
+    proc = run_cli("engine", "gexx", "--alt-ft", "20000", "--mach", "0.6", "--until", "0.2",
+                   "--csv", str(out))
+    assert "20000 ft, M0.6" in proc.stdout and "thrust" in proc.stdout
+    assert len(out.read_text().splitlines()) == 12
+
+
+def readme_commands():
+    text = (ROOT / "README.md").read_text()
+    block = re.search(r"```\n(.*?)```", text, re.S).group(1)
+    return [ln for ln in block.splitlines() if ln.strip()]
+
+
+def test_readme_starts_with_two_commands_and_ci_runs_the_second():
+    cmds = readme_commands()
+    assert len(cmds) == 2
+    ci = [ln for ln in (ROOT / ".ci" / "run").read_text().splitlines()
+          if ln.strip() and not ln.startswith("#") and not ln.startswith(("set ", "cd "))]
+    assert ci == [cmds[1]]
+
+
+def test_readme_first_command_runs_the_main_job():
+    cmd = readme_commands()[0].split()
+    assert cmd[0] == "python3"
+    proc = subprocess.run([sys.executable, *cmd[1:]], cwd=ROOT, capture_output=True, text=True,
+                          timeout=600, env=dict(os.environ))
+    assert proc.returncode == 0, proc.stderr
+    assert "thrust" in proc.stdout and "time history: logs/gexx_slam.csv" in proc.stdout
+    rows = csv_rows((ROOT / "logs" / "gexx_slam.csv").read_text())
+    assert len(rows) == 1001 and float(rows[-1]["time_s"]) == pytest.approx(20.0)
+
+
+def test_bench_reports_medians_and_machine():
+    proc = run_cli("bench", "--repeats", "2", "--steps", "50")
+    assert "machine:" in proc.stdout and "median" in proc.stdout and "us/step" in proc.stdout
