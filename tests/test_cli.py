@@ -66,3 +66,13 @@ def test_readme_first_command_runs_the_main_job():
 def test_bench_reports_medians_and_machine():
     proc = run_cli("bench", "--repeats", "2", "--steps", "50")
     assert "machine:" in proc.stdout and "median" in proc.stdout and "us/step" in proc.stdout
+
+
+def test_table_a3_plot_script(tmp_path):
+    out = tmp_path / "a3.svg"
+    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "plot_table_a3.py"), str(out)],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    svg = out.read_text()
+    assert svg.startswith("<svg") and svg.count("<polyline") == 6
+    assert svg.count("<circle") == 6 * 104
