@@ -100,3 +100,51 @@ class Section:
 
 def open_section(path: Path) -> Section:
     return Section(path, load_toml(path))
+
+
+# ---------------------------------------------------------------- dataclass schemas
+# A dataclass declares its data keys with num()/nums()/text(); load() reads exactly those keys from a
+# Section (strictly: unknown keys are refused) and builds the instance. Fields without a spec must be
+# passed to load() by the caller (derived or nested values).
+
+def num(lo: float = -math.inf, hi: float = math.inf, *, key: str | None = None):
+    """A float field read from the data, allowed range [lo, hi]."""
+    from dataclasses import field
+    return field(metadata={"spec": ("float", key, dict(lo=lo, hi=hi))})
+
+
+def nums(n: int | str | None = None, *, min_len: int = 1, increasing: bool = False,
+         lo: float = -math.inf, hi: float = math.inf, key: str | None = None):
+    """A list of floats; n is a length or the name of a field whose length it must have."""
+    from dataclasses import field
+    return field(metadata={"spec": ("floats", key, dict(n=n, min_len=min_len,
+                                                         increasing=increasing, lo=lo, hi=hi))})
+
+
+def text(allowed: tuple[str, ...] | None = None, *, key: str | None = None):
+    from dataclasses import field
+    return field(metadata={"spec": ("str", key, dict(allowed=allowed))})
+
+
+def load(cls, s: Section, **given):
+    """An instance of dataclass cls from section s: every spec'd field from its key."""
+    from dataclasses import fields
+    kwargs = dict(given)
+    later = []
+    for f in fields(cls):
+        if f.name in kwargs or "spec" not in f.metadata:
+            continue
+        kind, key, opts = f.metadata["spec"]
+        key = key or f.name
+        if kind == "float":
+            kwargs[f.name] = s.take_float(key, opts["lo"], opts["hi"])
+        elif kind == "str":
+            kwargs[f.name] = s.take_str(key, opts["allowed"])
+        elif isinstance(opts["n"], str):
+            later.append((f.name, key, opts))
+        else:
+            kwargs[f.name] = s.take_floats(key, **opts)
+    for name, key, opts in later:
+        kwargs[name] = s.take_floats(key, **dict(opts, n=len(kwargs[opts["n"]])))
+    s.finish()
+    return cls(**kwargs)

@@ -5,52 +5,33 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..config import Section
+from ..config import Section, load, num, nums
 from ..tables import fct
 
 
 @dataclass(frozen=True, slots=True)
 class GexxControl:
-    sample_period_s: float
-    speed_err_gain: float
-    speed_err_limit: float
-    speed_rate_gain: float
-    pr_err_norm: float
-    loop_gain_rpm: float
-    fuel_rate_gain: float
-    fuel_rate_limit: float
-    fuel_min_pph: float
-    fuel_max_pph: float
-    a8_rate_gain: float
-    a8_rate_limit: float
-    a8_min_in2: float
-    a8_max_in2: float
-    pqd_pnrm0: float
-    pqd_dpnrm: float
-    pqd: tuple[float, ...]
+    sample_period_s: float = num(1e-4, 1.0)
+    speed_err_gain: float = num(0, 10)
+    speed_err_limit: float = num(0, 10)
+    speed_rate_gain: float = num(0, 10)
+    pr_err_norm: float = num(1e-3, 100)
+    loop_gain_rpm: float = num(0, 1e6)
+    fuel_rate_gain: float = num(0, 10)
+    fuel_rate_limit: float = num(0, 10)
+    fuel_min_pph: float = num(0, 1e6)
+    fuel_max_pph: float = num(0, 1e6)
+    a8_rate_gain: float = num(0, 10)
+    a8_rate_limit: float = num(0, 10)
+    a8_min_in2: float = num(0, 1e6)
+    a8_max_in2: float = num(0, 1e6)
+    pqd_pnrm0: float = num(-100, 200)
+    pqd_dpnrm: float = num(1e-3, 100)
+    pqd: tuple[float, ...] = nums(min_len=2, lo=0.5, hi=100)
 
     @staticmethod
     def from_section(s: Section) -> "GexxControl":
-        c = GexxControl(
-            sample_period_s=s.take_float("sample_period_s", 1e-4, 1.0),
-            speed_err_gain=s.take_float("speed_err_gain", 0, 10),
-            speed_err_limit=s.take_float("speed_err_limit", 0, 10),
-            speed_rate_gain=s.take_float("speed_rate_gain", 0, 10),
-            pr_err_norm=s.take_float("pr_err_norm", 1e-3, 100),
-            loop_gain_rpm=s.take_float("loop_gain_rpm", 0, 1e6),
-            fuel_rate_gain=s.take_float("fuel_rate_gain", 0, 10),
-            fuel_rate_limit=s.take_float("fuel_rate_limit", 0, 10),
-            fuel_min_pph=s.take_float("fuel_min_pph", 0, 1e6),
-            fuel_max_pph=s.take_float("fuel_max_pph", 0, 1e6),
-            a8_rate_gain=s.take_float("a8_rate_gain", 0, 10),
-            a8_rate_limit=s.take_float("a8_rate_limit", 0, 10),
-            a8_min_in2=s.take_float("a8_min_in2", 0, 1e6),
-            a8_max_in2=s.take_float("a8_max_in2", 0, 1e6),
-            pqd_pnrm0=s.take_float("pqd_pnrm0", -100, 200),
-            pqd_dpnrm=s.take_float("pqd_dpnrm", 1e-3, 100),
-            pqd=s.take_floats("pqd", min_len=2, lo=0.5, hi=100),
-        )
-        s.finish()
+        c = load(GexxControl, s)
         if c.fuel_min_pph >= c.fuel_max_pph:
             raise s.fail("fuel_min_pph", "must be below fuel_max_pph")
         if c.a8_min_in2 >= c.a8_max_in2:

@@ -4,30 +4,21 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..config import Section
+from ..config import Section, load, num
 
 
 @dataclass(frozen=True, slots=True)
 class Burner:
-    dt_per_far_degR: float
-    dt_far_curvature: float
-    pressure_loss_coeff: float
-    soak_h_gain: float
-    soak_gas_drop: float
-    soak_metal_gain: float
+    dt_per_far_degR: float = num(0, 1e6)
+    dt_far_curvature: float = num(0, 100)
+    pressure_loss_coeff: float = num(0, 1)
+    soak_h_gain: float = num(0, 10)
+    soak_gas_drop: float = num(0, 1)
+    soak_metal_gain: float = num(0, 100)
 
     @staticmethod
     def from_section(s: Section) -> "Burner":
-        b = Burner(
-            dt_per_far_degR=s.take_float("dt_per_far_degR", 0, 1e6),
-            dt_far_curvature=s.take_float("dt_far_curvature", 0, 100),
-            pressure_loss_coeff=s.take_float("pressure_loss_coeff", 0, 1),
-            soak_h_gain=s.take_float("soak_h_gain", 0, 10),
-            soak_gas_drop=s.take_float("soak_gas_drop", 0, 1),
-            soak_metal_gain=s.take_float("soak_metal_gain", 0, 100),
-        )
-        s.finish()
-        return b
+        return load(Burner, s)
 
     def evaluate(self, w36_lbm_s: float, wf_lbm_s: float, t3_degR: float, p3_psia: float,
                  tm_metal_degR: float, loss_scale: float):

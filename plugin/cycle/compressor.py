@@ -9,52 +9,33 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..config import Section
+from ..config import Section, load, num, nums
 from ..gas_math import cubic
 from ..tables import segment
 
 
 @dataclass(frozen=True, slots=True)
 class VsvModel:
-    angle_min_deg: float
-    angle_max_deg: float
-    sched_pnrm_min: float
-    sched_pnrm_max: float
-    sched_dpnrm: float
-    sched_deg: tuple[float, ...]
-    flow_pnrm_min: float
-    flow_pnrm_max: float
-    flow_offset: tuple[float, ...]
-    flow_curve: tuple[float, ...]
-    loss_pnrm_min: float
-    loss_pnrm_break: float
-    loss_pnrm_max: float
-    loss_offset_low: tuple[float, ...]
-    loss_offset_high: tuple[float, ...]
-    loss_curve: float
+    angle_min_deg: float = num(-90, 90)
+    angle_max_deg: float = num(-90, 90)
+    sched_pnrm_min: float = num(0, 200)
+    sched_pnrm_max: float = num(0, 200)
+    sched_dpnrm: float = num(1e-3, 200)
+    sched_deg: tuple[float, ...] = nums(min_len=2, lo=-90, hi=90)
+    flow_pnrm_min: float = num(0, 200)
+    flow_pnrm_max: float = num(0, 200)
+    flow_offset: tuple[float, ...] = nums(3)
+    flow_curve: tuple[float, ...] = nums(3)
+    loss_pnrm_min: float = num(0, 200)
+    loss_pnrm_break: float = num(0, 200)
+    loss_pnrm_max: float = num(0, 200)
+    loss_offset_low: tuple[float, ...] = nums(4)
+    loss_offset_high: tuple[float, ...] = nums(2)
+    loss_curve: float = num(0, 1)
 
     @staticmethod
     def from_section(s: Section) -> "VsvModel":
-        v = VsvModel(
-            angle_min_deg=s.take_float("angle_min_deg", -90, 90),
-            angle_max_deg=s.take_float("angle_max_deg", -90, 90),
-            sched_pnrm_min=s.take_float("sched_pnrm_min", 0, 200),
-            sched_pnrm_max=s.take_float("sched_pnrm_max", 0, 200),
-            sched_dpnrm=s.take_float("sched_dpnrm", 1e-3, 200),
-            sched_deg=s.take_floats("sched_deg", min_len=2, lo=-90, hi=90),
-            flow_pnrm_min=s.take_float("flow_pnrm_min", 0, 200),
-            flow_pnrm_max=s.take_float("flow_pnrm_max", 0, 200),
-            flow_offset=s.take_floats("flow_offset", 3),
-            flow_curve=s.take_floats("flow_curve", 3),
-            loss_pnrm_min=s.take_float("loss_pnrm_min", 0, 200),
-            loss_pnrm_break=s.take_float("loss_pnrm_break", 0, 200),
-            loss_pnrm_max=s.take_float("loss_pnrm_max", 0, 200),
-            loss_offset_low=s.take_floats("loss_offset_low", 4),
-            loss_offset_high=s.take_floats("loss_offset_high", 2),
-            loss_curve=s.take_float("loss_curve", 0, 1),
-        )
-        s.finish()
-        return v
+        return load(VsvModel, s)
 
     def nominal_deg(self, pnrm: float) -> float:
         """Nominal VSV schedule (TAB of CMP2X / CNTRL / TIME0)."""
@@ -96,56 +77,35 @@ class VsvModel:
 
 @dataclass(frozen=True, slots=True)
 class CompressorMap:
-    pnrm0_pct: float
-    inv_dpnrm: float
-    gh_ll_design: float
-    flow_scalar: float
-    wqn: tuple[float, ...]
-    xm_ll: tuple[float, ...]
-    xm_sl: tuple[float, ...]
-    vq_uqd: tuple[float, ...]
-    gh_ll: tuple[float, ...]
-    gl_sl: tuple[float, ...]
-    vq0: float
-    inv_dvq: float
-    xl_ssl: tuple[float, ...]
-    reynolds_c1: float
-    reynolds_c2: float
-    reynolds_dflow_min: float
-    tip_speed_gain: float
-    work_gain: float
-    vsv: VsvModel
-    pnrm_max_pct: float
+    pnrm0_pct: float = num(-100, 100)
+    dpnrm_pct: float = num(1e-3, 100)
+    gh_ll_design: float = num(1e-6, 100)
+    flow_scalar: float = num(1e-6, 1e6)
+    wqn: tuple[float, ...] = nums(min_len=3)
+    xm_ll: tuple[float, ...] = nums("wqn")
+    xm_sl: tuple[float, ...] = nums("wqn")
+    vq_uqd: tuple[float, ...] = nums("wqn")
+    gh_ll: tuple[float, ...] = nums("wqn")
+    gl_sl: tuple[float, ...] = nums("wqn")
+    vq0: float = num()
+    dvq: float = num(1e-6, 10)
+    xl_ssl: tuple[float, ...] = nums(min_len=3)
+    reynolds_c1: float = num(0, 10)
+    reynolds_c2: float = num(1e-6, 10)
+    reynolds_dflow_min: float = num(-1, 0)
+    tip_speed_gain: float = num(0, 1)
+    work_gain: float = num(0, 10)
+    vsv: VsvModel = None                 # [vsv] table
+    inv_dpnrm: float = 0.0               # derived
+    inv_dvq: float = 0.0                 # derived
+    pnrm_max_pct: float = 0.0            # derived: end of the speed curves
 
     @staticmethod
     def from_section(s: Section) -> "CompressorMap":
-        n = len(s.data.get("wqn", ()))
-        pnrm0 = s.take_float("pnrm0_pct", -100, 100)
-        dp = s.take_float("dpnrm_pct", 1e-3, 100)
-        m = CompressorMap(
-            pnrm0_pct=pnrm0,
-            inv_dpnrm=1.0 / dp,
-            gh_ll_design=s.take_float("gh_ll_design", 1e-6, 100),
-            flow_scalar=s.take_float("flow_scalar", 1e-6, 1e6),
-            wqn=s.take_floats("wqn", min_len=3),
-            xm_ll=s.take_floats("xm_ll", n),
-            xm_sl=s.take_floats("xm_sl", n),
-            vq_uqd=s.take_floats("vq_uqd", n),
-            gh_ll=s.take_floats("gh_ll", n),
-            gl_sl=s.take_floats("gl_sl", n),
-            vq0=s.take_float("vq0"),
-            inv_dvq=1.0 / s.take_float("dvq", 1e-6, 10),
-            xl_ssl=s.take_floats("xl_ssl", min_len=3),
-            reynolds_c1=s.take_float("reynolds_c1", 0, 10),
-            reynolds_c2=s.take_float("reynolds_c2", 1e-6, 10),
-            reynolds_dflow_min=s.take_float("reynolds_dflow_min", -1, 0),
-            tip_speed_gain=s.take_float("tip_speed_gain", 0, 1),
-            work_gain=s.take_float("work_gain", 0, 10),
-            vsv=VsvModel.from_section(s.section("vsv")),
-            pnrm_max_pct=pnrm0 + dp * (n - 1),
-        )
-        s.finish()
-        return m
+        m = load(CompressorMap, s, vsv=VsvModel.from_section(s.section("vsv")))
+        from dataclasses import replace
+        return replace(m, inv_dpnrm=1.0 / m.dpnrm_pct, inv_dvq=1.0 / m.dvq,
+                       pnrm_max_pct=m.pnrm0_pct + m.dpnrm_pct * (len(m.wqn) - 1))
 
     def evaluate(self, gh: float, pnrm: float, vsv_deg: float, rni: float,
                  su_flow: float, su_loss: float) -> tuple[float, float, float]:

@@ -4,46 +4,30 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..config import Section
+from ..config import Section, load, num, nums
 from ..tables import fct
 
 
 
 @dataclass(frozen=True, slots=True)
 class GasModel:
-    air_h_from_t: tuple[float, ...]
-    air_t_from_h: tuple[float, ...]
-    products_hj_from_t: tuple[float, ...]
-    shift_gain: float
-    shift_offset_degR: float
-    strip_gain: float
-    strip_offset: float
-    t_from_hj_turbine_inlet: tuple[float, ...]
-    t_from_hj_turbine_exit: tuple[float, ...]
-    t_from_hj_nozzle: tuple[float, ...]
-    gamma_h0: float
-    gamma_dh: float
-    gamma: tuple[float, ...]
+    air_h_from_t: tuple[float, ...] = nums(4)
+    air_t_from_h: tuple[float, ...] = nums(4)
+    products_hj_from_t: tuple[float, ...] = nums(4)
+    shift_gain: float = num(0.0, 0.01, key="products_shift_gain")
+    shift_offset_degR: float = num(0.0, 1e4, key="products_shift_offset_degR")
+    strip_gain: float = num(0.0, 0.01, key="products_strip_gain")
+    strip_offset: float = num(0.0, 1e4, key="products_strip_offset")
+    t_from_hj_turbine_inlet: tuple[float, ...] = nums(4, key="products_t_from_hj_turbine_inlet")
+    t_from_hj_turbine_exit: tuple[float, ...] = nums(4, key="products_t_from_hj_turbine_exit")
+    t_from_hj_nozzle: tuple[float, ...] = nums(4, key="products_t_from_hj_nozzle")
+    gamma_h0: float = num()
+    gamma_dh: float = num(1e-6)
+    gamma: tuple[float, ...] = nums(min_len=2, lo=1.0, hi=1.7)
 
     @staticmethod
     def from_section(s: Section) -> "GasModel":
-        g = GasModel(
-            air_h_from_t=s.take_floats("air_h_from_t", 4),
-            air_t_from_h=s.take_floats("air_t_from_h", 4),
-            products_hj_from_t=s.take_floats("products_hj_from_t", 4),
-            shift_gain=s.take_float("products_shift_gain", 0.0, 0.01),
-            shift_offset_degR=s.take_float("products_shift_offset_degR", 0.0, 1e4),
-            strip_gain=s.take_float("products_strip_gain", 0.0, 0.01),
-            strip_offset=s.take_float("products_strip_offset", 0.0, 1e4),
-            t_from_hj_turbine_inlet=s.take_floats("products_t_from_hj_turbine_inlet", 4),
-            t_from_hj_turbine_exit=s.take_floats("products_t_from_hj_turbine_exit", 4),
-            t_from_hj_nozzle=s.take_floats("products_t_from_hj_nozzle", 4),
-            gamma_h0=s.take_float("gamma_h0"),
-            gamma_dh=s.take_float("gamma_dh", 1e-6),
-            gamma=s.take_floats("gamma", min_len=2, lo=1.0, hi=1.7),
-        )
-        s.finish()
-        return g
+        return load(GasModel, s)
 
     # the cubics are written out (not cubic()) because they sit on the step's hot path
     def h_air(self, t_degR: float) -> float:

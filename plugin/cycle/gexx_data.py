@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..config import ConfigError, Section, open_section
+from ..config import ConfigError, Section, load, open_section
 from ..control.gexx import GexxControl
 from .burner import Burner
 from .compressor import CompressorMap
@@ -23,35 +23,8 @@ def _sub(folder: Path, files: Section, key: str) -> Section:
     return open_section(path)
 
 
-def _time0(s: Section) -> Time0Tables:
-    t = Time0Tables(
-        pla0=s.take_float("pla0", 0, 200),
-        dpla=s.take_float("dpla", 1e-3, 100),
-        wf_over_p2=s.take_floats("wf_over_p2", min_len=2, lo=0),
-        a8_in2=s.take_floats("a8_in2", min_len=2, lo=0),
-        gh=s.take_floats("gh", min_len=2),
-        p5q=s.take_floats("p5q", min_len=2, lo=0),
-        hl41r=s.take_floats("hl41r", min_len=2),
-        tm_burner_degR=s.take_floats("tm_burner_degR", min_len=2, lo=0, hi=5000),
-    )
-    s.finish()
-    return t
-
-
 def _ranges(s: Section) -> InputRanges:
-    r = InputRanges(
-        pla_min=s.take_float("pla_min", 0, 200), pla_max=s.take_float("pla_max", 0, 200),
-        pla_default=s.take_float("pla_default", 0, 200),
-        p2_min_psia=s.take_float("p2_min_psia", 0, 1000),
-        p2_max_psia=s.take_float("p2_max_psia", 0, 1000),
-        t2_min_degR=s.take_float("t2_min_degR", 0, 5000),
-        t2_max_degR=s.take_float("t2_max_degR", 0, 5000),
-        pamb_min_psia=s.take_float("pamb_min_psia", 0, 1000),
-        pamb_max_psia=s.take_float("pamb_max_psia", 0, 1000),
-        bleed_min_frac=s.take_float("bleed_min_frac", 0, 1),
-        bleed_max_frac=s.take_float("bleed_max_frac", 0, 1),
-    )
-    s.finish()
+    r = load(InputRanges, s)
     for lo, hi in (("pla_min", "pla_max"), ("p2_min_psia", "p2_max_psia"),
                    ("t2_min_degR", "t2_max_degR"), ("pamb_min_psia", "pamb_max_psia"),
                    ("bleed_min_frac", "bleed_max_frac")):
@@ -73,7 +46,7 @@ def load_gexx(folder: Path, top: Section) -> GexxEngine:
     comp = CompressorMap.from_section(_sub(folder, files, "compressor"))
     turb = TurbineMap.from_section(_sub(folder, files, "turbine"))
     ctrl = GexxControl.from_section(_sub(folder, files, "control"))
-    t0 = _time0(_sub(folder, files, "time0"))
+    t0 = load(Time0Tables, _sub(folder, files, "time0"))
     files.finish()
     ranges = _ranges(top.section("inputs"))
     cf = top.section("compressor_flow")

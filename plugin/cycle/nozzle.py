@@ -11,41 +11,27 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..config import Section
+from ..config import Section, load, num
 from ..units import G_LBM_FT_PER_LBF_S2, IN2_PER_FT2, R_AIR_FT_LBF_PER_LBM_DEGR
 
 
 @dataclass(frozen=True, slots=True)
 class Nozzle:
-    cd_slope: float
-    cd_intercept: float
-    crit_flow_a: float
-    crit_flow_b: float
-    choke_fps_a: float
-    choke_fps_b: float
-    subcrit_c1: float
-    subcrit_c2: float
-    flow_relax: float
-    cd_max: float
-    thrust_coeff: float
+    cd_slope: float = num(0, 1)
+    cd_intercept: float = num(0.1, 1.2)
+    crit_flow_a: float = num(0, 10)
+    crit_flow_b: float = num(0, 1)
+    choke_fps_a: float = num(0, 10)
+    choke_fps_b: float = num(0, 1)
+    subcrit_c1: float = num(-10, 10)
+    subcrit_c2: float = num(-10, 10)
+    flow_relax: float = num(0, 2)
+    cd_max: float = num(0.5, 1.0)
+    thrust_coeff: float = num(0.5, 1.0)
 
     @staticmethod
     def from_section(s: Section) -> "Nozzle":
-        n = Nozzle(
-            cd_slope=s.take_float("cd_slope", 0, 1),
-            cd_intercept=s.take_float("cd_intercept", 0.1, 1.2),
-            crit_flow_a=s.take_float("crit_flow_a", 0, 10),
-            crit_flow_b=s.take_float("crit_flow_b", 0, 1),
-            choke_fps_a=s.take_float("choke_fps_a", 0, 10),
-            choke_fps_b=s.take_float("choke_fps_b", 0, 1),
-            subcrit_c1=s.take_float("subcrit_c1", -10, 10),
-            subcrit_c2=s.take_float("subcrit_c2", -10, 10),
-            flow_relax=s.take_float("flow_relax", 0, 2),
-            cd_max=s.take_float("cd_max", 0.5, 1.0),
-            thrust_coeff=s.take_float("thrust_coeff", 0.5, 1.0),
-        )
-        s.finish()
-        return n
+        return load(Nozzle, s)
 
     def discharge_coeff(self, pr: float) -> float:
         cd = self.cd_slope * (pr - 1.0) + self.cd_intercept

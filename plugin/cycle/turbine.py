@@ -10,71 +10,53 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..config import Section
+from ..config import Section, load, num, nums
 from ..tables import crvx1_search, crvx1_step, crvx1_value
 
 
 @dataclass(frozen=True, slots=True)
 class TurbineMap:
-    radp: float
-    dgm_n: float
-    dgm_h: float
-    gm_n_max_gain: float
-    flow_gain: float
-    flow_mach_const: float
-    loss_ref_h: float
-    loss_ref_gain: float
-    ideal_work: tuple[float, ...]
-    ideal_t_slope: float
-    ideal_t_const: float
-    ideal_dp_offset: float
-    ideal_base: float
-    flow_x: tuple[float, ...]
-    flow_y: tuple[float, ...]
-    loss_x: tuple[float, ...]
-    loading_nominal: tuple[float, ...]
-    loss_reference: tuple[float, ...]
-    loss_slope_pos: tuple[float, ...]
-    loss_slope_neg: tuple[float, ...]
+    radp: float = num(0, 1)
+    dgm_n: float = num(0, 1)
+    dgm_h: float = num(0, 1e5)
+    gm_n_max_gain: float = num(0, 10)
+    flow_gain: float = num(0, 1)
+    flow_mach_const: float = num(0, 100)
+    loss_ref_h: float = num(0, 10)
+    loss_ref_gain: float = num(0, 1)
+    ideal_work: tuple[float, ...] = nums(4)
+    ideal_t_slope: float = num(-1, 1)
+    ideal_t_const: float = num(-1, 1)
+    ideal_dp_offset: float = num(-10, 10)
+    ideal_base: float = num(0, 10)
+    # curves, each from its own table
+    flow_x: tuple[float, ...] = ()
+    flow_y: tuple[float, ...] = ()
+    loss_x: tuple[float, ...] = ()
+    loading_nominal: tuple[float, ...] = ()
+    loss_reference: tuple[float, ...] = ()
+    loss_slope_pos: tuple[float, ...] = ()
+    loss_slope_neg: tuple[float, ...] = ()
 
     @staticmethod
     def from_section(s: Section) -> "TurbineMap":
-        def curve_y(name: str, n: int) -> tuple[float, ...]:
+        def curve(name: str, **x) -> tuple[float, ...]:
             sec = s.section(name)
-            y = sec.take_floats("y", n)
+            if x:
+                xs = sec.take_floats("x", min_len=2, increasing=True)
+                ys = sec.take_floats("y", len(xs)) if x.get("with_y") else None
+                sec.finish()
+                return xs if ys is None else (xs, ys)
+            y = sec.take_floats("y", len(lx))
             sec.finish()
             return y
 
-        fs = s.section("flow_vs_speed")
-        fx = fs.take_floats("x", min_len=2, increasing=True)
-        fy = fs.take_floats("y", len(fx))
-        fs.finish()
-        ls = s.section("loss_x")
-        lx = ls.take_floats("x", min_len=2, increasing=True)
-        ls.finish()
-        n = len(lx)
-        m = TurbineMap(
-            radp=s.take_float("radp", 0, 1),
-            dgm_n=s.take_float("dgm_n", 0, 1),
-            dgm_h=s.take_float("dgm_h", 0, 1e5),
-            gm_n_max_gain=s.take_float("gm_n_max_gain", 0, 10),
-            flow_gain=s.take_float("flow_gain", 0, 1),
-            flow_mach_const=s.take_float("flow_mach_const", 0, 100),
-            loss_ref_h=s.take_float("loss_ref_h", 0, 10),
-            loss_ref_gain=s.take_float("loss_ref_gain", 0, 1),
-            ideal_work=s.take_floats("ideal_work", 4),
-            ideal_t_slope=s.take_float("ideal_t_slope", -1, 1),
-            ideal_t_const=s.take_float("ideal_t_const", -1, 1),
-            ideal_dp_offset=s.take_float("ideal_dp_offset", -10, 10),
-            ideal_base=s.take_float("ideal_base", 0, 10),
-            flow_x=fx, flow_y=fy, loss_x=lx,
-            loading_nominal=curve_y("loading_nominal", n),
-            loss_reference=curve_y("loss_reference", n),
-            loss_slope_pos=curve_y("loss_slope_pos", n),
-            loss_slope_neg=curve_y("loss_slope_neg", n),
-        )
-        s.finish()
-        return m
+        fx, fy = curve("flow_vs_speed", with_y=True)
+        lx = curve("loss_x", with_y=False)
+        return load(TurbineMap, s, flow_x=fx, flow_y=fy, loss_x=lx,
+                    loading_nominal=curve("loading_nominal"),
+                    loss_reference=curve("loss_reference"),
+                    loss_slope_pos=curve("loss_slope_pos"), loss_slope_neg=curve("loss_slope_neg"))
 
     def initial_indices(self, p4q5: float, xn_rpm: float, t41_degR: float,
                         hl_guess: float) -> tuple[int, int, int, int, int]:

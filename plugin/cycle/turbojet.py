@@ -17,6 +17,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..config import num, nums
 from ..control.gexx import GexxControl
 from ..interfaces import EngineInputs
 from ..tables import fct
@@ -31,29 +32,29 @@ from .volume import Volume, exhaust_substeps
 
 @dataclass(frozen=True, slots=True)
 class InputRanges:
-    pla_min: float
-    pla_max: float
-    pla_default: float
-    p2_min_psia: float
-    p2_max_psia: float
-    t2_min_degR: float
-    t2_max_degR: float
-    pamb_min_psia: float
-    pamb_max_psia: float
-    bleed_min_frac: float
-    bleed_max_frac: float
+    pla_min: float = num(0, 200)
+    pla_max: float = num(0, 200)
+    pla_default: float = num(0, 200)
+    p2_min_psia: float = num(0, 1000)
+    p2_max_psia: float = num(0, 1000)
+    t2_min_degR: float = num(0, 5000)
+    t2_max_degR: float = num(0, 5000)
+    pamb_min_psia: float = num(0, 1000)
+    pamb_max_psia: float = num(0, 1000)
+    bleed_min_frac: float = num(0, 1)
+    bleed_max_frac: float = num(0, 1)
 
 
 @dataclass(frozen=True, slots=True)
 class Time0Tables:
-    pla0: float
-    dpla: float
-    wf_over_p2: tuple[float, ...]
-    a8_in2: tuple[float, ...]
-    gh: tuple[float, ...]
-    p5q: tuple[float, ...]
-    hl41r: tuple[float, ...]
-    tm_burner_degR: tuple[float, ...]
+    pla0: float = num(0, 200)
+    dpla: float = num(1e-3, 100)
+    wf_over_p2: tuple[float, ...] = nums(min_len=2, lo=0)
+    a8_in2: tuple[float, ...] = nums("wf_over_p2", lo=0)
+    gh: tuple[float, ...] = nums("wf_over_p2")
+    p5q: tuple[float, ...] = nums("wf_over_p2", lo=0)
+    hl41r: tuple[float, ...] = nums("wf_over_p2")
+    tm_burner_degR: tuple[float, ...] = nums("wf_over_p2", lo=0, hi=5000)
 
 
 @dataclass(frozen=True, slots=True)

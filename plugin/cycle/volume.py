@@ -12,28 +12,20 @@ from dataclasses import dataclass
 
 import math
 
-from ..config import Section
+from ..config import Section, load, num
 
 
 @dataclass(frozen=True, slots=True)
 class Volume:
-    substep_max_s: float
-    momentum_const: float
-    continuity_const: float
-    area_over_length_in: float
-    volume_in3: float
+    substep_max_s: float = num(1e-5, 1.0)
+    momentum_const: float = num(0, 1e6)
+    continuity_const: float = num(0, 1e6)
+    area_over_length_in: float = num(1e-6, 1e6)
+    volume_in3: float = num(1e-3, 1e9)
 
     @staticmethod
     def from_section(s: Section) -> "Volume":
-        v = Volume(
-            substep_max_s=s.take_float("substep_max_s", 1e-5, 1.0),
-            momentum_const=s.take_float("momentum_const", 0, 1e6),
-            continuity_const=s.take_float("continuity_const", 0, 1e6),
-            area_over_length_in=s.take_float("area_over_length_in", 1e-6, 1e6),
-            volume_in3=s.take_float("volume_in3", 1e-3, 1e9),
-        )
-        s.finish()
-        return v
+        return load(Volume, s)
 
     def gains(self, dt_sub_s: float, size_scale: float) -> tuple[float, float]:
         """CM (momentum) and CCE (continuity) gains for a substep; size_scale multiplies A/L and V."""
