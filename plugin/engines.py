@@ -12,7 +12,7 @@ from .config import ConfigError, Section, open_section
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 ENGINES_DIR = REPO_ROOT / "engines"
-MODEL_KINDS = ("gexx-turbojet", "scaled")
+MODEL_KINDS = ("gexx-turbojet", "turbofan", "scaled")
 
 
 def resolve_engine_dir(name_or_path: str | Path) -> Path:
@@ -36,6 +36,9 @@ def load_engine(name_or_path: str | Path, _seen: tuple[Path, ...] = ()):
     kind = top.take_str("kind", MODEL_KINDS)
     if kind == "scaled":
         return _load_scaled(folder, top, _seen + (folder,))
+    if kind == "turbofan":
+        from .cycle.turbofan_data import load_turbofan
+        return load_turbofan(folder, top)
     from .cycle.gexx_data import load_gexx
     return load_gexx(folder, top)
 

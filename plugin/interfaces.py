@@ -12,6 +12,7 @@ class EngineInputs:
     lever: engine-native power lever (gexx: PLA, a corrected-speed demand in %, 70..100).
     p2_psia, t2_degR: engine-face total pressure and temperature; pamb_psia: nozzle back pressure.
     v0_ft_s: flight speed (ram drag). bleed_frac: customer bleed as a fraction of compressor flow.
+    offtake_hp: shaft power taken from the (HP) spool for accessories (generators, pumps).
     """
 
     lever: float
@@ -20,3 +21,4 @@ class EngineInputs:
     pamb_psia: float
     v0_ft_s: float = 0.0
     bleed_frac: float = 0.0
+    offtake_hp: float = 0.0

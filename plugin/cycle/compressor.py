@@ -109,7 +109,8 @@ class CompressorMap:
 
     def evaluate(self, gh: float, pnrm: float, vsv_deg: float, rni: float,
                  su_flow: float, su_loss: float) -> tuple[float, float, float]:
-        """Pressure ratio, map corrected flow WRB (lbm/s) and HRM (Btu/lbm/degR)."""
+        """Pressure ratio, map corrected flow WRB (lbm/s), HRM = dh/T (Btu/lbm/degR), and the
+        ideal and actual temperature-rise ratios (their quotient is the adiabatic efficiency)."""
         s_w, s_l = self.vsv.scalars(pnrm, vsv_deg)
         n = len(self.wqn)
         i, f = segment(pnrm, self.pnrm0_pct, self.inv_dpnrm, n)
@@ -157,4 +158,4 @@ class CompressorMap:
         rt = 0.5 * (rt + tqi / rt)
         pqb = tqi * tqi * tqi * rt
         hrm = ghr * gutr * self.work_gain
-        return pqb, wrb, hrm
+        return pqb, wrb, hrm, tqi - 1.0, gutr * ghr

@@ -48,22 +48,45 @@ class Nozzle:
         return a8_eff / self.discharge_coeff(pr)
 
     def gross_thrust(self, w7: float, t7: float, p7: float, gamma: float, pamb: float) -> float:
-        """Gross thrust (lbf) of a convergent nozzle passing w7 (lbm/s) at total T7, P7."""
-        if p7 <= pamb or w7 <= 0.0:
-            return 0.0
-        gm1 = gamma - 1.0
-        exponent = gamma / gm1
-        p_crit_ratio = (2.0 / (gamma + 1.0)) ** exponent      # P8/P7 when choked
-        grt = G_LBM_FT_PER_LBF_S2 * R_AIR_FT_LBF_PER_LBM_DEGR   # ft^2/(s^2 degR)
-        if pamb / p7 <= p_crit_ratio:                         # choked: sonic throat
-            t8 = 2.0 * t7 / (gamma + 1.0)
-            p8 = p7 * p_crit_ratio
-            v8 = math.sqrt(gamma * grt * t8)
-        else:                                                 # fully expanded to ambient
-            p8 = pamb
-            t8 = t7 * (pamb / p7) ** (gm1 / gamma)
-            v8 = math.sqrt(2.0 * exponent * grt * (t7 - t8))
-        rho8 = p8 * IN2_PER_FT2 / (R_AIR_FT_LBF_PER_LBM_DEGR * t8)   # lbm/ft^3
-        area_ft2 = w7 / (rho8 * v8)                               # throat area passing w7
-        fg = w7 * v8 / G_LBM_FT_PER_LBF_S2 + (p8 - pamb) * IN2_PER_FT2 * area_ft2
-        return self.thrust_coeff * fg
+        """Gross thrust (lbf) of this nozzle passing w7 (lbm/s) at total T7, P7."""
+        return convergent_gross_thrust(w7, t7, p7, gamma, pamb, self.thrust_coeff)
+
+
+def convergent_gross_thrust(w: float, t: float, p: float, gamma: float, pamb: float,
+                            thrust_coeff: float) -> float:
+    """Gross thrust (lbf) of a convergent nozzle passing w (lbm/s) at total t (degR), p (psia):
+    momentum plus pressure thrust at the throat, choked or fully expanded, times thrust_coeff."""
+    if p <= pamb or w <= 0.0:
+        return 0.0
+    gm1 = gamma - 1.0
+    exponent = gamma / gm1
+    p_crit_ratio = (2.0 / (gamma + 1.0)) ** exponent          # P8/P7 when choked
+    grt = G_LBM_FT_PER_LBF_S2 * R_AIR_FT_LBF_PER_LBM_DEGR       # ft^2/(s^2 degR)
+    if pamb / p <= p_crit_ratio:                              # choked: sonic throat
+        t8 = 2.0 * t / (gamma + 1.0)
+        p8 = p * p_crit_ratio
+        v8 = math.sqrt(gamma * grt * t8)
+    else:                                                     # fully expanded to ambient
+        p8 = pamb
+        t8 = t * (pamb / p) ** (gm1 / gamma)
+        v8 = math.sqrt(2.0 * exponent * grt * (t - t8))
+    rho8 = p8 * IN2_PER_FT2 / (R_AIR_FT_LBF_PER_LBM_DEGR * t8)   # lbm/ft^3
+    area_ft2 = w / (rho8 * v8)                                   # throat area passing w
+    fg = w * v8 / G_LBM_FT_PER_LBF_S2 + (p8 - pamb) * IN2_PER_FT2 * area_ft2
+    return thrust_coeff * fg
+
+
+def convergent_flow(p: float, t: float, area_in2: float, pamb: float, gamma: float) -> float:
+    """Ideal mass flow (lbm/s) through a convergent throat of area_in2 from total p, t to pamb."""
+    gm1 = gamma - 1.0
+    pr = p / pamb
+    if pr <= 1.0:
+        return 0.0
+    pr_crit = (0.5 * (gamma + 1.0)) ** (gamma / gm1)
+    if pr >= pr_crit:
+        m2 = 1.0
+    else:
+        m2 = 2.0 / gm1 * (pr ** (gm1 / gamma) - 1.0)
+    f = 1.0 + 0.5 * gm1 * m2
+    return area_in2 * p * math.sqrt(gamma * G_LBM_FT_PER_LBF_S2 / (R_AIR_FT_LBF_PER_LBM_DEGR * t)
+                                    * m2) * f ** (-0.5 * (gamma + 1.0) / gm1)

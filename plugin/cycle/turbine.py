@@ -82,7 +82,8 @@ class TurbineMap:
 
     def evaluate(self, p4q5: float, xn_rpm: float, t41_degR: float, hl_guess: float,
                  idx: tuple[int, int, int, int, int]):
-        """Returns (flow parameter, HRM41, recomputed loss, corrected speed, new indices, off_map)."""
+        """Returns (flow parameter, HRM41, recomputed loss, corrected speed, new indices, off_map,
+        ideal work H41IR); HRM41 / H41IR is the map's efficiency."""
         h_ideal, hrm, _, xnr, _ = self._work(p4q5, xn_rpm, t41_degR, hl_guess)
         xnrs = xnr * xnr
         fx, lx = self.flow_x, self.loss_x
@@ -117,4 +118,4 @@ class TurbineMap:
         g = ghrl * self.loss_ref_gain
         hrl = gls * uprs * (self.loss_ref_h - hrm - g) + g
         hl_new = h_ideal * (1.0 - (hrm / (hrm + hrl)))
-        return wrb, hrm, hl_new, xnr, (i0, i1, i2, i3, i4), off_map
+        return wrb, hrm, hl_new, xnr, (i0, i1, i2, i3, i4), off_map, h_ideal

@@ -277,7 +277,7 @@ class GexxEngine:
         h2 = gas.h_air(t2)
         rni = p2 * (t2 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t2 * t2)
         # compressor
-        p3q2, w2rm, hrm2 = p.compressor.evaluate(s.gh_guess, pnrm, vsv_deg, rni, 1.0, 1.0)
+        p3q2, w2rm, hrm2, _, _ = p.compressor.evaluate(s.gh_guess, pnrm, vsv_deg, rni, 1.0, 1.0)
         w2r = p.map_flow_factor * w2rm
         dh3 = hrm2 * t2
         h3 = h2 + dh3
@@ -307,7 +307,7 @@ class GexxEngine:
         idx = s.trb_idx
         if bisect or init_volume:
             idx = p.turbine.initial_indices(p4q5, xnh, t41, s.hl41r_guess)
-        wrb41, hrm41, hl41rp, _, idx, off_map = p.turbine.evaluate(
+        wrb41, hrm41, hl41rp, _, idx, off_map, _ = p.turbine.evaluate(
             p4q5, xnh, t41, s.hl41r_guess, idx)
         ytff = (wrb41 - tff41) / wrb41
         yl41r = hl41rp - s.hl41r_guess

@@ -1,0 +1,100 @@
+"""Turbofan engine control (EEC): throttle to a corrected fan-speed demand, fuel-flow ratio-unit
+integrator with min/max selection of governors and limiters, acceleration and deceleration
+schedules on Wf/P3 against corrected core speed, and fuel-flow limits.
+
+Each loop requests a rate of change of the ratio units RU = Wf/P3 (fraction per second) from a
+proportional error with rate damping; the request is max(min(N1 demand, N1 max, N2 max, EGT max),
+N2 minimum), so the loop that asks least fuel among the demand and the upper limiters governs unless
+the idle (N2 minimum) governor asks more. RU is then held inside the acceleration and deceleration
+schedules, and the fuel flow inside its limits.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..config import Section, load, num, nums
+from ..tables import fct
+from ..units import T_SL_DEGR
+
+LOOPS = ("n1", "n2min", "n1max", "n2max", "egt")
+
+
+@dataclass(frozen=True, slots=True)
+class TurbofanControl:
+    n1c_idle_pct: float = num(0, 100)
+    n1c_max_pct: float = num(50, 130)
+    n2_min_pct: float = num(0, 100)
+    k_n1_per_s: float = num(0, 1000)
+    tau_n1_s: float = num(0, 10)
+    k_n2_per_s: float = num(0, 1000)
+    tau_n2_s: float = num(0, 10)
+    k_egt_per_s: float = num(0, 1000)
+    ru_n2c0_pct: float = num(0, 150)
+    ru_dn2c_pct: float = num(0.1, 50)
+    ru_accel: tuple[float, ...] = nums(min_len=2, lo=0, hi=1000)
+    ru_decel: tuple[float, ...] = nums("ru_accel", lo=0, hi=1000)
+    wf_min_pph: float = num(0, 1e6)
+    wf_max_pph: float = num(0, 1e6)
+    # limiter set points: the red lines of engine.toml [limits], filled in by the engine loader
+    n1_max_pct: float = 0.0
+    n2_max_pct: float = 0.0
+    egt_max_degR: float = 0.0
+
+    @staticmethod
+    def from_section(s: Section) -> "TurbofanControl":
+        c = load(TurbofanControl, s)
+        if any(d >= a for d, a in zip(c.ru_decel, c.ru_accel)):
+            raise s.fail("ru_decel", "must lie below ru_accel at every point")
+        if c.wf_min_pph >= c.wf_max_pph:
+            raise s.fail("wf_min_pph", "must be below wf_max_pph")
+        return c
+
+    def n1_demand_rpm(self, lever: float, t2_degR: float, n1_design_rpm: float) -> float:
+        n1c = self.n1c_idle_pct + lever * (self.n1c_max_pct - self.n1c_idle_pct)
+        return n1c / 100.0 * n1_design_rpm * math.sqrt(t2_degR / T_SL_DEGR)
+
+    def _errors(self, inp, n1, n2, egt_degR, n1d, n2d):
+        """Proportional errors of every loop (positive: the loop wants more fuel)."""
+        e_n1 = (self.n1_demand_rpm(inp.lever, inp.t2_degR, n1d) - n1) / n1d
+        e_n1max = self.n1_max_pct / 100.0 - n1 / n1d
+        e_n2max = self.n2_max_pct / 100.0 - n2 / n2d
+        e_egt = (self.egt_max_degR - egt_degR) / 1000.0
+        e_n2min = self.n2_min_pct / 100.0 - n2 / n2d
+        return e_n1, e_n2min, e_n1max, e_n2max, e_egt
+
+    def step(self, inp, dt_s, n1, n2, n1dot, n2dot, p3_psia, egt_degR, ru, n1d, n2d):
+        """Fuel flow (pph) and ratio units after one control step."""
+        e_n1, e_n2min, e_n1max, e_n2max, e_egt = self._errors(inp, n1, n2, egt_degR, n1d, n2d)
+        d1 = self.tau_n1_s * n1dot / n1d
+        d2 = self.tau_n2_s * n2dot / n2d
+        r = min(self.k_n1_per_s * (e_n1 - d1), self.k_n1_per_s * (e_n1max - d1),
+                self.k_n2_per_s * (e_n2max - d2), self.k_egt_per_s * e_egt)
+        r = max(r, self.k_n2_per_s * (e_n2min - d2))
+        ru = ru * (1.0 + r * dt_s) if r * dt_s > -0.5 else ru * 0.5
+        n2c = 100.0 * n2 / n2d / math.sqrt(inp.t2_degR / T_SL_DEGR)
+        lo = fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_decel)
+        hi = fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_accel)
+        ru = lo if ru < lo else hi if ru > hi else ru
+        wf = ru * p3_psia
+        wf = self.wf_min_pph if wf < self.wf_min_pph else self.wf_max_pph if wf > self.wf_max_pph \
+            else wf
+        return wf, wf / p3_psia
+
+    # ------------------------------------------------------------- steady state
+    def steady_loops(self, *_):
+        return LOOPS
+
+    def steady_error(self, loop, inp, out, n1d, n2d) -> float:
+        errs = dict(zip(LOOPS, self._errors(inp, out.n1_rpm, out.n2_rpm, out.t45_degR, n1d, n2d)))
+        return errs[loop]
+
+    def steady_admissible(self, loop, inp, out, n1d, n2d) -> bool:
+        """Whether loop would govern at this steady point under the min/max selection."""
+        e = dict(zip(LOOPS, self._errors(inp, out.n1_rpm, out.n2_rpm, out.t45_degR, n1d, n2d)))
+        tol = 1e-9
+        upper = [k for k in ("n1", "n1max", "n2max", "egt")]
+        if loop == "n2min":
+            return min(e[k] for k in upper) <= tol
+        return all(e[k] >= -tol for k in upper) and e["n2min"] <= tol

@@ -1,0 +1,92 @@
+"""Generic component maps rescaled to a design point, as cycle codes scale maps.
+
+A map is read at its own design point (its "map design point") and four scalars carry it to the
+component's design point: pressure ratio (on PR - 1), corrected flow, efficiency and corrected speed.
+Off design the map is read at the scaled coordinates and its outputs scaled back.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .compressor import CompressorMap
+from .turbine import TurbineMap
+
+
+@dataclass(frozen=True, slots=True)
+class ScaledCompressor:
+    """A CMP2X map scaled to a compressor design point.
+
+    Speed is given as n_rel_pct = 100 * (N / N_design) * sqrt(T_in_design / T_in): the map's own
+    design speed is PNRM 100. Outputs are pressure ratio, corrected flow W*sqrt(theta)/delta at the
+    component inlet (lbm/s) and adiabatic efficiency.
+    """
+    cmap: CompressorMap
+    gh_design: float
+    s_pr: float
+    s_flow: float
+    s_eff: float
+
+    @staticmethod
+    def design(cmap: CompressorMap, gh_design: float, pr: float, wc_lbm_s: float, eff: float,
+               rni: float) -> "ScaledCompressor":
+        pqb, wrb, _, ti, ta = cmap.evaluate(gh_design, 100.0, cmap.vsv.nominal_deg(100.0), rni,
+                                            1.0, 1.0)
+        return ScaledCompressor(cmap, gh_design, (pr - 1.0) / (pqb - 1.0), wc_lbm_s / wrb,
+                                eff / (ti / ta))
+
+    def evaluate(self, gh: float, n_rel_pct: float, vsv_offset_deg: float,
+                 rni: float) -> tuple[float, float, float]:
+        """vsv_offset_deg: stator angle off the map's nominal schedule (0 on schedule)."""
+        vsv = self.cmap.vsv.nominal_deg(n_rel_pct) + vsv_offset_deg
+        pqb, wrb, _, ti, ta = self.cmap.evaluate(gh, n_rel_pct, vsv, rni, 1.0, 1.0)
+        return 1.0 + (pqb - 1.0) * self.s_pr, wrb * self.s_flow, ti / ta * self.s_eff
+
+
+@dataclass(frozen=True, slots=True)
+class ScaledTurbine:
+    """A TRB41X map scaled to a turbine design point.
+
+    Inputs: pressure ratio, speed (rpm), inlet temperature, the loss guess (a use-before-calculated
+    quantity in map units, carried by the engine) and the curve indices. Outputs: flow function
+    W*sqrt(T)/P at the inlet, adiabatic efficiency, the recomputed loss, new indices, off_map.
+    """
+    tmap: TurbineMap
+    s_pr: float          # (PR_map - 1) / (PR - 1)
+    s_speed: float       # map N/sqrt(T) per component N/sqrt(T)
+    s_temp: float        # map T per component T (the map's ideal-work temperature correction)
+    s_flow: float
+    s_eff: float
+
+    @staticmethod
+    def map_point(tmap: TurbineMap, pr: float, xnr: float, t_degR: float):
+        """Flow, efficiency, converged loss and indices of the map at one point."""
+        xn = xnr * t_degR ** 0.5
+        hl = 0.0
+        idx = tmap.initial_indices(pr, xn, t_degR, hl)
+        for _ in range(200):
+            wrb, hrm, hl_new, _, idx, _, h_ideal = tmap.evaluate(pr, xn, t_degR, hl, idx)
+            if abs(hl_new - hl) < 1e-12:
+                break
+            hl = hl_new
+        return wrb, hrm / h_ideal, hl, idx
+
+    @staticmethod
+    def design(tmap: TurbineMap, map_pr: float, map_xnr: float, map_t_degR: float, pr: float,
+               xnr: float, t_degR: float, flow_fn: float, eff: float):
+        wrb, eff_m, hl, idx = ScaledTurbine.map_point(tmap, map_pr, map_xnr, map_t_degR)
+        st = ScaledTurbine(tmap, (map_pr - 1.0) / (pr - 1.0), map_xnr / xnr, map_t_degR / t_degR,
+                           flow_fn / wrb, eff / eff_m)
+        return st, hl, idx
+
+    def evaluate(self, pr: float, n_rpm: float, t_degR: float, hl_guess: float, idx,
+                 bisect: bool = False):
+        t_map = t_degR * self.s_temp
+        xn_map = n_rpm * self.s_speed * self.s_temp ** 0.5      # map N/sqrt(T) = s_speed * N/sqrt(T)
+        pr_map = 1.0 + (pr - 1.0) * self.s_pr
+        if bisect:
+            idx = self.tmap.initial_indices(pr_map, xn_map, t_map, hl_guess)
+        wrb, hrm, hl_new, _, idx, off_map, h_ideal = self.tmap.evaluate(
+            pr_map, xn_map, t_map, hl_guess, idx)
+        eff = hrm / h_ideal * self.s_eff if h_ideal > 0.0 else 0.0
+        return wrb * self.s_flow, eff, hl_new, idx, off_map

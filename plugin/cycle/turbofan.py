@@ -1,0 +1,524 @@
+"""Two-spool separate-flow high-bypass turbofan, real-time aerothermo model.
+
+Stations (AS755): 2 fan face; 13 fan bypass exit, 17 bypass nozzle; 21 fan hub exit, 24 booster
+inlet, 25 booster exit, 26 HPC inlet, 3 HPC exit; 4 burner exit, 41 HPT rotor inlet (after the
+chargeable cooling), 45 HPT exit after the LPT cooling mixes (EGT station), 48 LPT inlet, 5 LPT
+exit, 7 core nozzle.
+
+Balance structure (AIR4548B 4.3.3.5): the use-before-calculated quantities (turbine loss guesses,
+burner metal temperature) lag one step, the shaft speeds are integrated explicitly, and only six
+continuity balances remain: booster and HPC flow, HPT and LPT flow function, core and bypass nozzle
+flow. Their independents are the fan, booster and HPC operating-line parameters, the bypass ratio and
+the two turbine pressure ratios. They are solved with a fixed number of passes per step using a
+Jacobian computed at initialization and updated by the damped Broyden formula (Eq. 14).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from ..control.fadec import TurbofanControl
+from ..interfaces import EngineInputs
+from ..units import (BTU_S_PER_HP, G_LBM_FT_PER_LBF_S2, P_SL_PSIA, RPM_DOT_PER_BTU_S, S_PER_H,
+                     T_SL_DEGR)
+from .gas import GasModel
+from .maps import ScaledCompressor, ScaledTurbine
+from .nozzle import convergent_flow, convergent_gross_thrust
+from .thermo import compress, expand_ideal
+
+N_BAL = 6   # continuity balances
+
+
+@dataclass(frozen=True, slots=True)
+class TurbofanParams:
+    name: str
+    native_dt_s: float
+    max_step_s: float
+    gas: GasModel
+    fan: ScaledCompressor
+    booster: ScaledCompressor
+    hpc: ScaledCompressor
+    hpt: ScaledTurbine
+    lpt: ScaledTurbine
+    control: TurbofanControl
+    fan_core_pr_ratio: float
+    reynolds_p_gain: float
+    reynolds_t2_gain: float
+    inlet_recovery: float
+    fan_hub_duct_dp: float
+    booster_duct_dp: float
+    burner_dp: float
+    hpt_lpt_duct_dp: float
+    core_exhaust_dp: float
+    bypass_duct_dp: float
+    hpt_cooling_frac: float
+    lpt_cooling_frac: float
+    bleed_max_frac: float
+    offtake_max_hp: float
+    fuel_lhv_btu_lbm: float
+    combustion_eff: float
+    soak_h_gain: float
+    soak_metal_capacity_btu_degR: float
+    core_thrust_coeff: float
+    bypass_thrust_coeff: float
+    core_area_in2: float          # effective (cd * geometric) throat areas
+    bypass_area_in2: float
+    lp_inertia_slug_ft2: float
+    hp_inertia_slug_ft2: float
+    lp_parasitic_btu_s: float     # at design speed, varying as N^2
+    hp_parasitic_btu_s: float
+    n1_design_rpm: float
+    n2_design_rpm: float
+    t21_design_degR: float
+    t25_design_degR: float
+    # design-point references (balance error scales, initial guesses)
+    x_design: tuple[float, ...]
+    w21_design: float
+    w13_design: float
+    ff_hpt_design: float
+    ff_lpt_design: float
+    w45_design: float
+    hl_hpt_design: float
+    hl_lpt_design: float
+    idx_hpt_design: tuple[int, int, int, int, int]
+    idx_lpt_design: tuple[int, int, int, int, int]
+    wf_design_pph: float
+    balance_passes: int
+    broyden_damping: float
+    design_summary: tuple[tuple[str, float], ...] = ()
+
+
+class TurbofanState(NamedTuple):
+    """State at the end of a step. x: balance independents carried to the next step (already
+    corrected by the last pass's Newton step); jac, jinv: the carried Jacobian and its inverse."""
+    n1_rpm: float
+    n2_rpm: float
+    n1dot_rpm_s: float
+    n2dot_rpm_s: float
+    tm_burner_degR: float
+    qpc_btu_s: float
+    hl_hpt: float
+    hl_lpt: float
+    idx_hpt: tuple
+    idx_lpt: tuple
+    x: tuple
+    jac: np.ndarray
+    jinv: np.ndarray
+    wf_pph: float               # fuel flow command in force
+    ctrl_ru: float              # control: fuel-flow ratio units Wf/P3 (pph/psia)
+    p3_psia: float              # last evaluation's measurements the control reads
+    egt_degR: float
+
+
+class TurbofanOutputs(NamedTuple):
+    lever: float
+    phase: str
+    n1_rpm: float
+    n2_rpm: float
+    n1_pct: float
+    n2_pct: float
+    n1dot_rpm_s: float
+    n2dot_rpm_s: float
+    wf_pph: float
+    w2_lbm_s: float
+    bpr: float
+    opr: float
+    p3_psia: float
+    t3_degR: float
+    t4_degR: float
+    t41_degR: float
+    t45_degR: float
+    t5_degR: float
+    p5_psia: float
+    thrust_core_lbf: float
+    thrust_bypass_lbf: float
+    thrust_lbf: float
+    ram_drag_lbf: float
+    bleed_lbm_s: float
+    w_core_exit_lbm_s: float      # nozzle flows as the nozzles pass them
+    w_bypass_exit_lbm_s: float
+    pw_fan_btu_s: float
+    pw_booster_btu_s: float
+    pw_hpc_btu_s: float
+    pw_hpt_btu_s: float
+    pw_lpt_btu_s: float
+    pw_offtake_btu_s: float
+    pw_parasitic_lp_btu_s: float
+    pw_parasitic_hp_btu_s: float
+    fan_pr: float
+    hpc_pr: float
+    hpt_pr: float
+    lpt_pr: float
+    residual_max: float
+    passes: int
+    off_map: bool
+
+    @property
+    def egt_degR(self) -> float:
+        """EGT is measured at the LPT inlet (T49 practice of the CF6-80C2): T45 here."""
+        return self.t45_degR
+
+    @property
+    def fuel_flow_pph(self) -> float:
+        return self.wf_pph
+
+
+class _Eval(NamedTuple):
+    err: tuple
+    out: TurbofanOutputs
+    n1dot: float
+    n2dot: float
+    qpc: float
+    hl_hpt: float
+    hl_lpt: float
+    idx_hpt: tuple
+    idx_lpt: tuple
+    tm_steady: float
+
+
+class TurbofanEngine:
+    kind = "turbofan"
+    spools = 2
+    extra_columns = ("bpr", "opr", "thrust_core_lbf", "thrust_bypass_lbf", "n1_rpm", "n2_rpm",
+                     "n1dot_rpm_s", "n2dot_rpm_s", "w2_lbm_s", "p3_psia", "t3_degR", "t4_degR",
+                     "t41_degR", "t45_degR", "t5_degR", "p5_psia", "ram_drag_lbf",
+                     "bleed_lbm_s", "fan_pr", "hpc_pr", "hpt_pr", "lpt_pr", "residual_max",
+                     "passes", "off_map")
+
+    def __init__(self, params: TurbofanParams) -> None:
+        self.p = params
+
+    # ----------------------------------------------------------------- lever
+    lever_range = (0.0, 1.0)
+    lever_default = 1.0
+
+    def lever_from_throttle(self, throttle_norm: float) -> float:
+        return throttle_norm
+
+    def throttle_from_lever(self, lever: float) -> float:
+        return lever
+
+    def clamp_inputs(self, inp: EngineInputs) -> tuple[EngineInputs, list[str]]:
+        p = self.p
+        msgs: list[str] = []
+
+        def lim(name, v, lo, hi, unit=""):
+            if v < lo:
+                msgs.append(f"{name} = {v:g}{unit} is below the minimum {lo:g}{unit}; set to {lo:g}")
+                return lo
+            if v > hi:
+                msgs.append(f"{name} = {v:g}{unit} exceeds the maximum {hi:g}{unit}; set to {hi:g}")
+                return hi
+            return v
+
+        return EngineInputs(
+            lever=lim("throttle", inp.lever, 0.0, 1.0),
+            p2_psia=lim("p2", inp.p2_psia, 1.0, 40.0, " psia"),
+            t2_degR=lim("t2", inp.t2_degR, 370.0, 700.0, " degR"),
+            pamb_psia=lim("pamb", inp.pamb_psia, 1.0, 16.0, " psia"),
+            v0_ft_s=inp.v0_ft_s,
+            bleed_frac=lim("bleed", inp.bleed_frac, 0.0, p.bleed_max_frac),
+            offtake_hp=lim("offtake", inp.offtake_hp, 0.0, p.offtake_max_hp, " hp"),
+        ), msgs
+
+    # ----------------------------------------------------------------- cycle
+    def evaluate(self, x, n1: float, n2: float, wf_pph: float, tm: float, hl_h: float,
+                 hl_l: float, idx_h, idx_l, inp: EngineInputs, steady: bool = False) -> _Eval:
+        """steady: heat soak off (metal at the mean gas temperature) and the turbine curves
+        bisected rather than stepped from the remembered index."""
+        """The cycle at balance independents x, speeds, fuel flow and lagged quantities: the six
+        continuity errors, derivatives, next lagged values and the outputs."""
+        p = self.p
+        gas = p.gas
+        gh_f, bpr, gh_b, gh_c, pr_h, pr_l = x
+        p2, t2, pamb = inp.p2_psia, inp.t2_degR, inp.pamb_psia
+        off_map = False
+        # fan
+        th2 = t2 / T_SL_DEGR
+        rni = p2 * (t2 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t2 * t2)
+        n1_rel = 100.0 * n1 / p.n1_design_rpm
+        pr_f, wc_f, eff_f = p.fan.evaluate(gh_f, n1_rel / math.sqrt(th2), 0.0, rni)
+        w2 = wc_f * (p2 / P_SL_PSIA) / math.sqrt(th2)
+        w13 = w2 * bpr / (1.0 + bpr)
+        w21 = w2 - w13
+        h2 = gas.h_air(t2)
+        t13, h13, dh_fan = compress(gas, t2, h2, pr_f, eff_f)
+        pr_21 = 1.0 + (pr_f - 1.0) * p.fan_core_pr_ratio
+        t21, h21, dh_hub = compress(gas, t2, h2, pr_21, eff_f)
+        p13 = p2 * pr_f
+        p24 = p2 * pr_21 * (1.0 - p.fan_hub_duct_dp)
+        pw_fan = w13 * dh_fan + w21 * dh_hub
+        # booster
+        nb = n1_rel * math.sqrt(p.t21_design_degR / t21)
+        rni = p24 * (t21 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t21 * t21)
+        pr_b, wc_b, eff_b = p.booster.evaluate(gh_b, nb, 0.0, rni)
+        e_boost = (wc_b * (p24 / P_SL_PSIA) / math.sqrt(t21 / T_SL_DEGR) - w21) / p.w21_design
+        t25, h25, dh_b = compress(gas, t21, h21, pr_b, eff_b)
+        pw_boost = w21 * dh_b
+        p26 = p24 * pr_b * (1.0 - p.booster_duct_dp)
+        # HPC (stators on their nominal schedule)
+        n2_rel = 100.0 * n2 / p.n2_design_rpm
+        nc = n2_rel * math.sqrt(p.t25_design_degR / t25)
+        rni = p26 * (t25 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t25 * t25)
+        pr_c, wc_c, eff_c = p.hpc.evaluate(gh_c, nc, 0.0, rni)
+        e_hpc = (wc_c * (p26 / P_SL_PSIA) / math.sqrt(t25 / T_SL_DEGR) - w21) / p.w21_design
+        t3, h3, dh_c = compress(gas, t25, h25, pr_c, eff_c)
+        p3 = p26 * pr_c
+        pw_hpc = w21 * dh_c
+        # air system and burner with heat soak (Eq. 3)
+        w3 = w21
+        bleed = inp.bleed_frac * w3
+        wc1 = p.hpt_cooling_frac * w3
+        wc2 = p.lpt_cooling_frac * w3
+        w31 = w3 - bleed - wc1 - wc2
+        wf = wf_pph / S_PER_H
+        w4 = w31 + wf
+        far4 = wf / w31
+        h4a = (w31 * h3 + wf * p.combustion_eff * p.fuel_lhv_btu_lbm) / w4
+        t4a = gas.t_products(h4a, far4, gas.t_from_hj_turbine_inlet)
+        t_mean = 0.5 * (t3 + t4a)
+        qpc = 0.0 if steady else p.soak_h_gain * w31 * (t_mean - tm)
+        h4 = h4a - qpc / w4
+        t4 = t4a if steady else gas.t_products(h4, far4, gas.t_from_hj_turbine_inlet)
+        p4 = p3 * (1.0 - p.burner_dp)
+        # HPT
+        w41 = w4 + wc1
+        h41 = (w4 * h4 + wc1 * h3) / w41
+        far41 = wf / (w41 - wf)
+        t41 = gas.t_products(h41, far41, gas.t_from_hj_turbine_inlet)
+        ff_h, eff_h, hl_h_new, idx_h, om = p.hpt.evaluate(pr_h, n2, t41, hl_h, idx_h, steady)
+        off_map = off_map or om
+        e_hpt = (ff_h - w41 * math.sqrt(t41) / p4) / p.ff_hpt_design
+        dh_h = eff_h * expand_ideal(gas, h41, t41, far41, pr_h)
+        pw_hpt = w41 * dh_h
+        # LPT cooling mixes at LPT inlet: EGT station
+        w45 = w41 + wc2
+        h45 = (w41 * (h41 - dh_h) + wc2 * h3) / w45
+        far45 = wf / (w45 - wf)
+        t45 = gas.t_products(h45, far45, gas.t_from_hj_turbine_exit)
+        p45 = p4 / pr_h
+        p48 = p45 * (1.0 - p.hpt_lpt_duct_dp)
+        ff_l, eff_l, hl_l_new, idx_l, om = p.lpt.evaluate(pr_l, n1, t45, hl_l, idx_l, steady)
+        off_map = off_map or om
+        e_lpt = (ff_l - w45 * math.sqrt(t45) / p48) / p.ff_lpt_design
+        dh_l = eff_l * expand_ideal(gas, h45, t45, far45, pr_l)
+        pw_lpt = w45 * dh_l
+        h5 = h45 - dh_l
+        t5 = gas.t_products(h5, far45, gas.t_from_hj_turbine_exit)
+        p5 = p48 / pr_l
+        # nozzles
+        p7 = p5 * (1.0 - p.core_exhaust_dp)
+        g7 = gas.gamma_of_h(h5)
+        w7 = p.core_area_in2 * convergent_flow(p7, t5, 1.0, pamb, g7)
+        e_core = (w7 - w45) / p.w45_design
+        p17 = p13 * (1.0 - p.bypass_duct_dp)
+        g17 = gas.gamma_of_h(h13)
+        w17 = p.bypass_area_in2 * convergent_flow(p17, t13, 1.0, pamb, g17)
+        e_byp = (w17 - w13) / p.w13_design
+        # thrust: gross of each stream less its own ram drag
+        v0 = inp.v0_ft_s
+        fg_core = convergent_gross_thrust(w45, t5, p7, g7, pamb, p.core_thrust_coeff)
+        fg_byp = convergent_gross_thrust(w13, t13, p17, g17, pamb, p.bypass_thrust_coeff)
+        f_core = fg_core - w21 * v0 / G_LBM_FT_PER_LBF_S2
+        f_byp = fg_byp - w13 * v0 / G_LBM_FT_PER_LBF_S2
+        # shafts (Eq. 2)
+        par_lp = p.lp_parasitic_btu_s * (n1 / p.n1_design_rpm) ** 2
+        par_hp = p.hp_parasitic_btu_s * (n2 / p.n2_design_rpm) ** 2
+        offtake = inp.offtake_hp * BTU_S_PER_HP
+        n1dot = RPM_DOT_PER_BTU_S * (pw_lpt - pw_fan - pw_boost - par_lp) / (
+            p.lp_inertia_slug_ft2 * n1)
+        n2dot = RPM_DOT_PER_BTU_S * (pw_hpt - pw_hpc - offtake - par_hp) / (
+            p.hp_inertia_slug_ft2 * n2)
+        err = (e_boost, e_hpc, e_hpt, e_lpt, e_core, e_byp)
+        out = TurbofanOutputs(
+            inp.lever, "run", n1, n2, n1_rel, n2_rel, n1dot, n2dot, wf_pph, w2, bpr,
+            p3 / p2, p3, t3, t4, t41, t45, t5, p5, f_core, f_byp, f_core + f_byp,
+            w2 * v0 / G_LBM_FT_PER_LBF_S2, bleed, w7, w17, pw_fan, pw_boost, pw_hpc, pw_hpt,
+            pw_lpt, offtake, par_lp, par_hp, pr_f, pr_c, pr_h, pr_l,
+            max(abs(e) for e in err), 0, off_map)
+        return _Eval(err, out, n1dot, n2dot, qpc, hl_h_new, hl_l_new, idx_h, idx_l, t_mean)
+
+    # ----------------------------------------------------------------- balance
+    def jacobian(self, x, n1, n2, wf, tm, hl_h, hl_l, idx_h, idx_l, inp, steady=False):
+        base = self.evaluate(x, n1, n2, wf, tm, hl_h, hl_l, idx_h, idx_l, inp, steady)
+        jac = np.empty((N_BAL, N_BAL))
+        e0 = np.array(base.err)
+        for j in range(N_BAL):
+            xp = list(x)
+            h = 1e-6 * max(abs(xp[j]), 0.01)
+            xp[j] += h
+            ev = self.evaluate(tuple(xp), n1, n2, wf, tm, hl_h, hl_l, idx_h, idx_l, inp, steady)
+            jac[:, j] = (np.array(ev.err) - e0) / h
+        return jac, base
+
+    def step(self, s: TurbofanState, inp: EngineInputs, dt_s: float):
+        p = self.p
+        if dt_s > p.max_step_s * (1.0 + 1e-9):
+            n = math.ceil(dt_s / p.max_step_s - 1e-9)
+            for _ in range(n):
+                s, out = self._step(s, inp, dt_s / n)
+            return s, out
+        return self._step(s, inp, dt_s)
+
+    def _step(self, s: TurbofanState, inp: EngineInputs, dt_s: float):
+        """Integrate speeds and metal temperature over the step (derivatives at its start), run
+        the control at the new time, then balance the cycle there with a fixed number of passes."""
+        p = self.p
+        n1 = s.n1_rpm + s.n1dot_rpm_s * dt_s
+        n2 = s.n2_rpm + s.n2dot_rpm_s * dt_s
+        tm = s.tm_burner_degR + s.qpc_btu_s * dt_s / p.soak_metal_capacity_btu_degR
+        wf, ru = p.control.step(inp, dt_s, n1, n2, s.n1dot_rpm_s, s.n2dot_rpm_s, s.p3_psia,
+                                s.egt_degR, s.ctrl_ru, p.n1_design_rpm, p.n2_design_rpm)
+        x, jac, jinv = s.x, s.jac, s.jinv
+        b = p.broyden_damping
+        prev = None
+        for k in range(p.balance_passes):
+            ev = self.evaluate(x, n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt, s.idx_lpt, inp)
+            e = np.array(ev.err)
+            if prev is not None:                      # damped Broyden update, AIR4548B Eq. 14
+                sx, ye = np.subtract(x, prev[0]), e - prev[1]
+                ss = float(sx @ sx)
+                if ss > 0.0:
+                    u = b * (ye - jac @ sx)
+                    jac = jac + np.outer(u, sx) / ss
+                    # the same rank-one change applied to the inverse (Sherman-Morrison)
+                    hu = jinv @ u
+                    denom = ss + float(sx @ hu)
+                    if abs(denom) > 1e-12 * ss:
+                        jinv = jinv - np.outer(hu, sx @ jinv) / denom
+                    else:
+                        jinv = np.linalg.inv(jac)
+            prev = (x, e)
+            x = tuple(np.subtract(x, jinv @ e))
+        out = ev.out._replace(passes=p.balance_passes)
+        new = TurbofanState(n1, n2, ev.n1dot, ev.n2dot, tm, ev.qpc, ev.hl_hpt, ev.hl_lpt,
+                            ev.idx_hpt, ev.idx_lpt, self._guard(x), jac, jinv, wf, ru,
+                            out.p3_psia, out.t45_degR)
+        return new, out
+
+    def _guard(self, x):
+        """Keep the carried independents where the maps are defined."""
+        gh_f, bpr, gh_b, gh_c, pr_h, pr_l = x
+        return (gh_f, max(bpr, 0.2), gh_b, gh_c, max(pr_h, 1.05), max(pr_l, 1.05))
+
+    def converged(self, s: TurbofanState, inp: EngineInputs, tol: float = 1e-10,
+                  max_iter: int = 50):
+        """The fully converged balance at the state's speeds, fuel and lagged values (Newton with
+        a fresh Jacobian): the reference the fixed-pass solution is checked against."""
+        x = s.x
+        for _ in range(max_iter):
+            jac, ev = self.jacobian(x, s.n1_rpm, s.n2_rpm, s.wf_pph, s.tm_burner_degR, s.hl_hpt,
+                                    s.hl_lpt, s.idx_hpt, s.idx_lpt, inp)
+            if ev.out.residual_max < tol:
+                return ev.out
+            x = tuple(np.subtract(x, np.linalg.solve(jac, np.array(ev.err))))
+        raise RuntimeError(f"{self.p.name}: balance did not converge")
+
+    # ----------------------------------------------------------------- steady state
+    def initial_state(self, inp: EngineInputs, *, running: bool = True, tol: float = 1e-10):
+        """Steady state at this flight condition and throttle, solved directly: Newton on the six
+        continuity errors, both spool accelerations, the governing control loop's error and the
+        turbine loss fixed points, with the control's limiters as an active set."""
+        if not running:
+            raise ValueError(f"{self.p.name}: an engine at rest needs the sub-idle regimes, "
+                             "which this model does not have yet")
+        p = self.p
+        c = p.control
+        th2 = math.sqrt(inp.t2_degR / T_SL_DEGR)
+        # unknowns: x (6), n1, n2, wf, hl_hpt, hl_lpt
+        del th2
+        guess = self._steady_guess(inp)
+        found = None
+        for loop in c.steady_loops():
+            try:
+                z = self._steady_solve(guess, inp, loop, tol)
+            except RuntimeError:
+                continue
+            _, ev = self._steady_residuals(z, inp, loop)
+            if c.steady_admissible(loop, inp, ev.out, p.n1_design_rpm, p.n2_design_rpm):
+                found = z
+                break
+            guess = list(z)
+        if found is None:
+            raise RuntimeError(f"{p.name}: no steady state found at {inp}")
+        return self._state_at(found, inp)
+
+    def _steady_guess(self, inp: EngineInputs):
+        p = self.p
+        th2 = math.sqrt(inp.t2_degR / T_SL_DEGR)
+        dl2 = inp.p2_psia / P_SL_PSIA
+        n_frac = 0.55 + 0.45 * inp.lever
+        return (list(p.x_design) + [p.n1_design_rpm * th2 * n_frac,
+                                    p.n2_design_rpm * th2 * (0.8 + 0.2 * inp.lever),
+                                    p.wf_design_pph * dl2 * th2 * n_frac ** 3,
+                                    p.hl_hpt_design, p.hl_lpt_design])
+
+    def _steady_residuals(self, z, inp, loop):
+        p = self.p
+        x = tuple(z[:6])
+        n1, n2, wf, hl_h, hl_l = z[6:]
+        ev = self.evaluate(x, n1, n2, wf, 0.0, hl_h, hl_l, p.idx_hpt_design, p.idx_lpt_design,
+                           inp, steady=True)
+        o = ev.out
+        r = list(ev.err) + [ev.n1dot / 1000.0, ev.n2dot / 1000.0,
+                            p.control.steady_error(loop, inp, o, p.n1_design_rpm,
+                                                   p.n2_design_rpm),
+                            (ev.hl_hpt - hl_h) * 100.0, (ev.hl_lpt - hl_l) * 100.0]
+        return np.array(r), ev
+
+    def _steady_solve(self, z0, inp, loop, tol):
+        z = np.array(z0, dtype=float)
+        try:
+            r, _ = self._steady_residuals(z, inp, loop)
+        except (ValueError, ZeroDivisionError, OverflowError):
+            raise RuntimeError("initial guess off the maps") from None
+        norm = float(np.max(np.abs(r)))
+        for _ in range(60):
+            if norm < tol:
+                return z
+            n = len(z)
+            jac = np.empty((n, n))
+            for j in range(n):
+                h = 1e-7 * max(abs(z[j]), 1e-3)
+                zp = z.copy()
+                zp[j] += h
+                jac[:, j] = (self._steady_residuals(zp, inp, loop)[0] - r) / h
+            try:
+                dz = np.linalg.solve(jac, -r)
+            except np.linalg.LinAlgError:
+                break
+            step = 1.0
+            for _ in range(20):
+                zn = z + step * dz
+                try:
+                    rn, _ = self._steady_residuals(zn, inp, loop)
+                    nn = float(np.max(np.abs(rn)))
+                except (ValueError, ZeroDivisionError, OverflowError):
+                    nn = math.inf
+                if math.isfinite(nn) and nn < norm:
+                    break
+                step *= 0.5
+            else:
+                break
+            z, r, norm = zn, rn, nn
+        if norm < 1e-7:
+            return z
+        raise RuntimeError(f"{self.p.name}: steady state not converged (residual {norm:.3g})")
+
+    def _state_at(self, z, inp):
+        p = self.p
+        x = tuple(float(v) for v in z[:6])
+        n1, n2, wf, hl_h, hl_l = (float(v) for v in z[6:])
+        ev = self.evaluate(x, n1, n2, wf, 0.0, hl_h, hl_l, p.idx_hpt_design, p.idx_lpt_design,
+                           inp, steady=True)
+        tm = ev.tm_steady
+        jac, ev = self.jacobian(x, n1, n2, wf, tm, hl_h, hl_l, ev.idx_hpt, ev.idx_lpt, inp)
+        out = ev.out._replace(passes=0)
+        s = TurbofanState(n1, n2, ev.n1dot, ev.n2dot, tm, ev.qpc, hl_h, hl_l, ev.idx_hpt,
+                          ev.idx_lpt, x, jac, np.linalg.inv(jac), wf, wf / out.p3_psia,
+                          out.p3_psia, out.t45_degR)
+        return s, out
