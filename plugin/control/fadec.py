@@ -18,7 +18,7 @@ from ..config import Section, load, num, nums
 from ..tables import fct
 from ..units import T_SL_DEGR
 
-LOOPS = ("n1", "n2min", "n1max", "n2max", "egt")
+LOOPS = ("n1", "n2min", "n1max", "n2max", "egt", "decel", "wfmin", "accel", "wfmax")
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,18 +83,49 @@ class TurbofanControl:
         return wf, wf / p3_psia
 
     # ------------------------------------------------------------- steady state
-    def steady_loops(self, *_):
+    def steady_loops(self):
         return LOOPS
 
+    def _selected(self, inp, out, n1d, n2d) -> float:
+        """The governors' selected request at a steady point (rate terms are zero there)."""
+        e_n1, e_n2min, e_n1max, e_n2max, e_egt = self._errors(inp, out.n1_rpm, out.n2_rpm,
+                                                              out.t45_degR, n1d, n2d)
+        k1, k2, k3 = self.k_n1_per_s, self.k_n2_per_s, self.k_egt_per_s
+        return max(min(k1 * e_n1, k1 * e_n1max, k2 * e_n2max, k3 * e_egt), k2 * e_n2min)
+
+    def ru_limits(self, inp, n2_rpm: float, n2d: float) -> tuple[float, float]:
+        """Deceleration and acceleration schedule values (Wf/P3) at this core speed."""
+        n2c = 100.0 * n2_rpm / n2d / math.sqrt(inp.t2_degR / T_SL_DEGR)
+        return (fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_decel),
+                fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_accel))
+
     def steady_error(self, loop, inp, out, n1d, n2d) -> float:
+        if loop in ("decel", "accel"):
+            lo, hi = self.ru_limits(inp, out.n2_rpm, n2d)
+            ref = lo if loop == "decel" else hi
+            return (out.wf_pph / out.p3_psia - ref) / ref
+        if loop == "wfmin":
+            return (out.wf_pph - self.wf_min_pph) / self.wf_min_pph
+        if loop == "wfmax":
+            return (out.wf_pph - self.wf_max_pph) / self.wf_max_pph
         errs = dict(zip(LOOPS, self._errors(inp, out.n1_rpm, out.n2_rpm, out.t45_degR, n1d, n2d)))
         return errs[loop]
 
     def steady_admissible(self, loop, inp, out, n1d, n2d) -> bool:
-        """Whether loop would govern at this steady point under the min/max selection."""
-        e = dict(zip(LOOPS, self._errors(inp, out.n1_rpm, out.n2_rpm, out.t45_degR, n1d, n2d)))
-        tol = 1e-9
-        upper = [k for k in ("n1", "n1max", "n2max", "egt")]
-        if loop == "n2min":
-            return min(e[k] for k in upper) <= tol
-        return all(e[k] >= -tol for k in upper) and e["n2min"] <= tol
+        """Whether this steady point is one the control rests at with loop governing."""
+        sel = self._selected(inp, out, n1d, n2d)
+        tol = 1e-7
+        wf = out.wf_pph
+        lo, hi = self.ru_limits(inp, out.n2_rpm, n2d)
+        ru = wf / out.p3_psia
+        ru_ok = lo * (1 - 1e-9) <= ru <= hi * (1 + 1e-9)
+        wf_ok = self.wf_min_pph * (1 - 1e-9) <= wf <= self.wf_max_pph * (1 + 1e-9)
+        if loop == "decel":          # the governors want less fuel than the schedule allows
+            return sel <= tol and wf_ok
+        if loop == "accel":
+            return sel >= -tol and wf_ok
+        if loop == "wfmin":
+            return sel <= tol and wf <= self.wf_min_pph * (1 + 1e-9) and ru >= lo * (1 - 1e-9)
+        if loop == "wfmax":
+            return sel >= -tol and ru <= hi * (1 + 1e-9)
+        return abs(sel) <= tol and ru_ok and wf_ok

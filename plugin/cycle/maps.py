@@ -20,27 +20,31 @@ class ScaledCompressor:
     Speed is given as n_rel_pct = 100 * (N / N_design) * sqrt(T_in_design / T_in): the map's own
     design speed is PNRM 100. Outputs are pressure ratio, corrected flow W*sqrt(theta)/delta at the
     component inlet (lbm/s) and adiabatic efficiency.
+
+    The pressure-ratio scalar acts on the ideal temperature-rise ratio (PR^(1/3.5) - 1), not on
+    PR - 1: that keeps the map's work coefficient (rise over blade speed squared) against flow, so
+    a low-ratio fan scaled from a 6:1 core map still has its pressure rise growing as speed squared.
     """
     cmap: CompressorMap
     gh_design: float
-    s_pr: float
+    s_tau: float
     s_flow: float
     s_eff: float
 
     @staticmethod
     def design(cmap: CompressorMap, gh_design: float, pr: float, wc_lbm_s: float, eff: float,
                rni: float) -> "ScaledCompressor":
-        pqb, wrb, _, ti, ta = cmap.evaluate(gh_design, 100.0, cmap.vsv.nominal_deg(100.0), rni,
-                                            1.0, 1.0)
-        return ScaledCompressor(cmap, gh_design, (pr - 1.0) / (pqb - 1.0), wc_lbm_s / wrb,
+        _, wrb, _, ti, ta = cmap.evaluate(gh_design, 100.0, cmap.vsv.nominal_deg(100.0), rni,
+                                          1.0, 1.0)
+        return ScaledCompressor(cmap, gh_design, (pr ** (1.0 / 3.5) - 1.0) / ti, wc_lbm_s / wrb,
                                 eff / (ti / ta))
 
     def evaluate(self, gh: float, n_rel_pct: float, vsv_offset_deg: float,
                  rni: float) -> tuple[float, float, float]:
         """vsv_offset_deg: stator angle off the map's nominal schedule (0 on schedule)."""
         vsv = self.cmap.vsv.nominal_deg(n_rel_pct) + vsv_offset_deg
-        pqb, wrb, _, ti, ta = self.cmap.evaluate(gh, n_rel_pct, vsv, rni, 1.0, 1.0)
-        return 1.0 + (pqb - 1.0) * self.s_pr, wrb * self.s_flow, ti / ta * self.s_eff
+        _, wrb, _, ti, ta = self.cmap.evaluate(gh, n_rel_pct, vsv, rni, 1.0, 1.0)
+        return (1.0 + ti * self.s_tau) ** 3.5, wrb * self.s_flow, ti / ta * self.s_eff
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,7 +56,7 @@ class ScaledTurbine:
     W*sqrt(T)/P at the inlet, adiabatic efficiency, the recomputed loss, new indices, off_map.
     """
     tmap: TurbineMap
-    s_pr: float          # (PR_map - 1) / (PR - 1)
+    s_pr: float          # map / component ideal temperature-drop ratio, 1 - PR^(-1/4)
     s_speed: float       # map N/sqrt(T) per component N/sqrt(T)
     s_temp: float        # map T per component T (the map's ideal-work temperature correction)
     s_flow: float
@@ -75,15 +79,17 @@ class ScaledTurbine:
     def design(tmap: TurbineMap, map_pr: float, map_xnr: float, map_t_degR: float, pr: float,
                xnr: float, t_degR: float, flow_fn: float, eff: float):
         wrb, eff_m, hl, idx = ScaledTurbine.map_point(tmap, map_pr, map_xnr, map_t_degR)
-        st = ScaledTurbine(tmap, (map_pr - 1.0) / (pr - 1.0), map_xnr / xnr, map_t_degR / t_degR,
-                           flow_fn / wrb, eff / eff_m)
+        st = ScaledTurbine(tmap, (1.0 - map_pr ** -0.25) / (1.0 - pr ** -0.25), map_xnr / xnr,
+                           map_t_degR / t_degR, flow_fn / wrb, eff / eff_m)
         return st, hl, idx
 
     def evaluate(self, pr: float, n_rpm: float, t_degR: float, hl_guess: float, idx,
                  bisect: bool = False):
         t_map = t_degR * self.s_temp
         xn_map = n_rpm * self.s_speed * self.s_temp ** 0.5      # map N/sqrt(T) = s_speed * N/sqrt(T)
-        pr_map = 1.0 + (pr - 1.0) * self.s_pr
+        # the scalar acts on the ideal temperature-drop ratio (gamma 4/3), keeping the map's loading
+        # coefficient, as the compressor's acts on the ideal temperature-rise ratio
+        pr_map = (1.0 - (1.0 - pr ** -0.25) * self.s_pr) ** -4.0
         if bisect:
             idx = self.tmap.initial_indices(pr_map, xn_map, t_map, hl_guess)
         wrb, hrm, hl_new, _, idx, off_map, h_ideal = self.tmap.evaluate(

@@ -89,6 +89,7 @@ class TurbofanParams:
     wf_design_pph: float
     balance_passes: int
     broyden_damping: float
+    refresh_residual: float
     design_summary: tuple[tuple[str, float], ...] = ()
 
 
@@ -377,7 +378,13 @@ class TurbofanEngine:
         b = p.broyden_damping
         prev = None
         for k in range(p.balance_passes):
-            ev = self.evaluate(x, n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt, s.idx_lpt, inp)
+            ev = self._evaluate_safe(x, n1, n2, wf, tm, s, inp)
+            if ev is None:                       # off every map: back to the last good point
+                x = prev[0] if prev is not None else s.x
+                jac, ev = self.jacobian(x, n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt,
+                                        s.idx_lpt, inp)
+                jinv = np.linalg.inv(jac)
+                prev = None
             e = np.array(ev.err)
             if prev is not None:                      # damped Broyden update, AIR4548B Eq. 14
                 sx, ye = np.subtract(x, prev[0]), e - prev[1]
@@ -393,17 +400,39 @@ class TurbofanEngine:
                     else:
                         jinv = np.linalg.inv(jac)
             prev = (x, e)
-            x = tuple(np.subtract(x, jinv @ e))
-        out = ev.out._replace(passes=p.balance_passes)
+            x = self._limited(x, (jinv @ e).tolist())
+        refreshed = False
+        if ev.out.residual_max > p.refresh_residual:
+            # the carried Jacobian no longer describes the engine: recompute it here (costly,
+            # rare: counted in the outputs) and take its Newton step for the next frame
+            jac, ev2 = self.jacobian(prev[0], n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt,
+                                     s.idx_lpt, inp)
+            jinv = np.linalg.inv(jac)
+            x = self._limited(prev[0], (jinv @ np.array(ev2.err)).tolist())
+            refreshed = True
+        out = ev.out._replace(passes=p.balance_passes + (N_BAL + 1 if refreshed else 0))
         new = TurbofanState(n1, n2, ev.n1dot, ev.n2dot, tm, ev.qpc, ev.hl_hpt, ev.hl_lpt,
-                            ev.idx_hpt, ev.idx_lpt, self._guard(x), jac, jinv, wf, ru,
+                            ev.idx_hpt, ev.idx_lpt, x, jac, jinv, wf, ru,
                             out.p3_psia, out.t45_degR)
         return new, out
 
-    def _guard(self, x):
-        """Keep the carried independents where the maps are defined."""
-        gh_f, bpr, gh_b, gh_c, pr_h, pr_l = x
-        return (gh_f, max(bpr, 0.2), gh_b, gh_c, max(pr_h, 1.05), max(pr_l, 1.05))
+    # largest change of each balance independent in one Newton step
+    _STEP_LIMITS = (0.25, 0.5, 0.25, 0.25, 0.3, 0.3)
+
+    def _limited(self, x, dx):
+        """x - dx with the step scaled so that no independent moves more than its limit."""
+        scale = 1.0
+        for d, lim in zip(dx, self._STEP_LIMITS):
+            if abs(d) * scale > lim:
+                scale = lim / abs(d)
+        gh_f, bpr, gh_b, gh_c, pr_h, pr_l = (v - scale * d for v, d in zip(x, dx))
+        return (gh_f, max(bpr, 0.2), gh_b, gh_c, max(pr_h, 1.02), max(pr_l, 1.02))
+
+    def _evaluate_safe(self, x, n1, n2, wf, tm, s, inp):
+        try:
+            return self.evaluate(x, n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt, s.idx_lpt, inp)
+        except (ValueError, ZeroDivisionError, OverflowError):
+            return None
 
     def converged(self, s: TurbofanState, inp: EngineInputs, tol: float = 1e-10,
                   max_iter: int = 50):
@@ -431,21 +460,52 @@ class TurbofanEngine:
         th2 = math.sqrt(inp.t2_degR / T_SL_DEGR)
         # unknowns: x (6), n1, n2, wf, hl_hpt, hl_lpt
         del th2
-        guess = self._steady_guess(inp)
-        found = None
-        for loop in c.steady_loops():
+        # continuation from the design point (sea-level static, take-off), where the solution is
+        # known exactly, to the requested condition: each intermediate steady state is the next
+        # one's starting point (a path in the operating condition, not a march in time)
+        d_inp = EngineInputs(1.0, P_SL_PSIA * p.inlet_recovery, T_SL_DEGR, P_SL_PSIA, 0.0,
+                             0.0, 0.0)
+        z = list(p.x_design) + [p.n1_design_rpm, p.n2_design_rpm, p.wf_design_pph,
+                                p.hl_hpt_design, p.hl_lpt_design]
+        if inp == d_inp:
+            return self._state_at(z, inp)
+        loop = "n1"
+        a_vec = (d_inp.lever, d_inp.p2_psia, d_inp.t2_degR, d_inp.pamb_psia, d_inp.v0_ft_s,
+                 d_inp.bleed_frac, d_inp.offtake_hp)
+        b_vec = (inp.lever, inp.p2_psia, inp.t2_degR, inp.pamb_psia, inp.v0_ft_s,
+                 inp.bleed_frac, inp.offtake_hp)
+        f, df = 0.0, 1.0 / 12.0
+        while f < 1.0 - 1e-12:
+            f_new = min(1.0, f + df)
+            mid = EngineInputs(*(a + f_new * (b - a) for a, b in zip(a_vec, b_vec)))
             try:
-                z = self._steady_solve(guess, inp, loop, tol)
+                z, loop = self._steady_point(z, mid, loop, tol if f_new >= 1.0 else 1e-8)
             except RuntimeError:
+                if df < 1.0 / 400.0:
+                    raise
+                df *= 0.5              # a kink or a governor change inside: shorter steps
+                continue
+            f = f_new
+            df = min(1.0 / 12.0, df * 1.5)
+        return self._state_at(z, inp)
+
+    def _steady_point(self, z0, inp, loop0, tol):
+        """Steady state near z0 with the governing loop that the control's selection admits."""
+        p = self.p
+        c = p.control
+        order = [loop0] + [lp for lp in c.steady_loops() if lp != loop0]
+        last_err = None
+        for loop in order:
+            try:
+                z = self._steady_solve(z0, inp, loop, tol)
+            except RuntimeError as exc:
+                last_err = exc
                 continue
             _, ev = self._steady_residuals(z, inp, loop)
             if c.steady_admissible(loop, inp, ev.out, p.n1_design_rpm, p.n2_design_rpm):
-                found = z
-                break
-            guess = list(z)
-        if found is None:
-            raise RuntimeError(f"{p.name}: no steady state found at {inp}")
-        return self._state_at(found, inp)
+                return list(z), loop
+        raise RuntimeError(f"{p.name}: no steady state found at {inp}"
+                           + (f" ({last_err})" if last_err else ""))
 
     def _steady_guess(self, inp: EngineInputs):
         p = self.p
@@ -459,6 +519,7 @@ class TurbofanEngine:
 
     def _steady_residuals(self, z, inp, loop):
         p = self.p
+        z = [float(v) for v in z]         # Python floats: an off-map trial raises, not warns
         x = tuple(z[:6])
         n1, n2, wf, hl_h, hl_l = z[6:]
         ev = self.evaluate(x, n1, n2, wf, 0.0, hl_h, hl_l, p.idx_hpt_design, p.idx_lpt_design,
@@ -471,13 +532,16 @@ class TurbofanEngine:
         return np.array(r), ev
 
     def _steady_solve(self, z0, inp, loop, tol):
+        """Newton with a finite-difference Jacobian; steps are damped on the 2-norm of the
+        residuals, with a few undamped (non-monotone) steps allowed across map kinks."""
         z = np.array(z0, dtype=float)
         try:
             r, _ = self._steady_residuals(z, inp, loop)
         except (ValueError, ZeroDivisionError, OverflowError):
             raise RuntimeError("initial guess off the maps") from None
-        norm = float(np.max(np.abs(r)))
+        free_steps = 3
         for _ in range(60):
+            norm = float(np.max(np.abs(r)))
             if norm < tol:
                 return z
             n = len(z)
@@ -491,20 +555,27 @@ class TurbofanEngine:
                 dz = np.linalg.solve(jac, -r)
             except np.linalg.LinAlgError:
                 break
-            step = 1.0
+            r2 = float(r @ r)
+            step, best = 1.0, None
             for _ in range(20):
                 zn = z + step * dz
                 try:
                     rn, _ = self._steady_residuals(zn, inp, loop)
-                    nn = float(np.max(np.abs(rn)))
                 except (ValueError, ZeroDivisionError, OverflowError):
-                    nn = math.inf
-                if math.isfinite(nn) and nn < norm:
-                    break
+                    rn = None
+                if rn is not None and np.all(np.isfinite(rn)):
+                    if step == 1.0:
+                        best = (zn, rn)
+                    if float(rn @ rn) < r2:
+                        best = (zn, rn)
+                        break
                 step *= 0.5
             else:
-                break
-            z, r, norm = zn, rn, nn
+                if best is None or free_steps == 0:
+                    break
+                free_steps -= 1          # no decrease along the direction: take the full step
+            z, r = best
+        norm = float(np.max(np.abs(r)))
         if norm < 1e-7:
             return z
         raise RuntimeError(f"{self.p.name}: steady state not converged (residual {norm:.3g})")

@@ -102,6 +102,7 @@ class Limits:
 class Balance:
     passes: float = num(1, 3)
     broyden_damping: float = num(0, 1)
+    jacobian_refresh_residual: float = num(1e-8, 1)
 
 
 @dataclass(frozen=True, slots=True)
@@ -228,7 +229,7 @@ def load_turbofan(folder: Path, top: Section) -> TurbofanEngine:
     wc = lambda w, p, t: w * th(t / T_SL_DEGR) / (p / P_SL_PSIA)                     # noqa: E731
     fan = ScaledCompressor.design(fmap, d.fan_gh, d.fan_pr, wc(c["w2"], c["p2"], c["t2"]),
                                   d.fan_eff, rni(c["p2"], c["t2"]))
-    booster = ScaledCompressor.design(cmap, d.booster_gh, d.booster_pr,
+    booster = ScaledCompressor.design(fmap, d.booster_gh, d.booster_pr,
                                       wc(c["w21"], c["p24"], c["t21"]), d.booster_eff,
                                       rni(c["p24"], c["t21"]))
     hpc = ScaledCompressor.design(cmap, d.hpc_gh, d.hpc_pr, wc(c["w21"], c["p26"], c["t25"]),
@@ -272,7 +273,8 @@ def load_turbofan(folder: Path, top: Section) -> TurbofanEngine:
         ff_lpt_design=c["w45"] * th(c["t45"]) / c["p48"], w45_design=c["w45"],
         hl_hpt_design=hl_h, hl_lpt_design=hl_l, idx_hpt_design=idx_h, idx_lpt_design=idx_l,
         wf_design_pph=c["wf"] * 3600.0, balance_passes=int(bal.passes),
-        broyden_damping=bal.broyden_damping, design_summary=summary)
+        broyden_damping=bal.broyden_damping,
+        refresh_residual=bal.jacobian_refresh_residual, design_summary=summary)
     return TurbofanEngine(params)
 
 
