@@ -15,11 +15,10 @@ from .engines import load_engine
 from .interfaces import EngineInputs
 from .units import T_SL_DEGR, P_SL_PSIA, degR_to_degC
 
-COLUMNS = ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct", "thrust_lbf",
-           "fuel_flow_pph", "egt_degR", "pnrm_pct", "p3q2", "wf_pph", "a8_in2", "vsv_deg",
-           "n_rpm", "ndot_rpm_s", "p3_psia", "w2_lbm_s", "thrust_gross_lbf", "ram_drag_lbf",
-           "tsfc_lbm_lbf_h", "t3_degR", "t4_degR", "t41_degR", "t5_degR", "p5_psia", "t7_degR",
-           "p7_psia", "w7_lbm_s", "bleed_lbm_s", "p2_psia", "t2_degR", "pamb_psia", "off_map")
+# Columns every engine writes; each model adds its own (model.extra_columns, output attributes).
+COMMON_COLUMNS = ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct", "thrust_lbf",
+                  "fuel_flow_pph", "egt_degR", "tsfc_lbm_lbf_h", "p2_psia", "t2_degR",
+                  "pamb_psia")
 KEYS = ("pla", "throttle", "bleed", "cutoff", "starter", "ignition")
 
 
@@ -134,17 +133,20 @@ def warn(msg: str) -> None:
         print(f"warning: {msg}", file=sys.stderr)
 
 
+def columns(model) -> tuple[str, ...]:
+    return COMMON_COLUMNS + tuple(model.extra_columns)
+
+
 def row(model, t: float, inp: EngineInputs, o) -> list:
-    tsfc = o.wf_pph / o.thrust_lbf if o.thrust_lbf > 1e-6 else float("nan")
-    return [t, inp.lever, model.throttle_from_lever(inp.lever), o.phase, o.n_pct, o.n_pct,
-            o.thrust_lbf, o.fuel_flow_pph, o.egt_degR, o.pnrm_pct, o.p3q2, o.wf_pph, o.a8_in2,
-            o.vsv_deg, o.n_rpm, o.ndot_rpm_s, o.p3_psia, o.w2_lbm_s, o.thrust_gross_lbf,
-            o.ram_drag_lbf, tsfc, o.t3_degR, o.t4_degR, o.t41_degR, o.t5_degR, o.p5_psia,
-            o.t7_degR, o.p7_psia, o.w7_lbm_s, o.bleed_lbm_s, inp.p2_psia, inp.t2_degR,
-            inp.pamb_psia, int(o.off_map)]
+    tsfc = o.fuel_flow_pph / o.thrust_lbf if o.thrust_lbf > 1e-6 else float("nan")
+    return [t, inp.lever, model.throttle_from_lever(inp.lever), o.phase, o.n1_pct, o.n2_pct,
+            o.thrust_lbf, o.fuel_flow_pph, o.egt_degR, tsfc, inp.p2_psia, inp.t2_degR,
+            inp.pamb_psia] + [getattr(o, c) for c in model.extra_columns]
 
 
 def fmt(v) -> str:
+    if isinstance(v, bool):
+        return str(int(v))
     return f"{v:.9g}" if isinstance(v, float) else str(v)
 
 
@@ -185,6 +187,8 @@ def run(args) -> int:
         inp = apply(model, inp, pending.pop(0))
     inp = clamp(model, inp)
     if args.init == "time0":
+        if not hasattr(model, "time0_state"):
+            raise UsageError(f"--init time0: only the GEXX engine has the seed's TIME0 balance")
         state, out = model.time0_state(inp)
     else:
         try:
@@ -198,11 +202,11 @@ def run(args) -> int:
     if args.csv:
         sink = sys.stdout if args.csv == "-" else open(args.csv, "w", newline="")
         writer = csv.writer(sink, lineterminator="\n")
-        writer.writerow(COLUMNS)
+        writer.writerow(columns(model))
         writer.writerow([fmt(v) for v in row(model, 0.0, inp, out)])
     report = sys.stderr if args.csv == "-" else sys.stdout
     first = out
-    peak_n = out.n_pct
+    peak_n = out.n1_pct
     wall0 = time.perf_counter()
     progress_every = max(1, n_steps // 20) if n_steps >= 50000 else 0
     for k in range(1, n_steps + 1):
@@ -214,7 +218,7 @@ def run(args) -> int:
         if changed:
             inp = clamp(model, inp)
         state, out = model.step(state, inp, dt)
-        peak_n = max(peak_n, out.n_pct)
+        peak_n = max(peak_n, out.n1_pct)
         if writer is not None and k % args.every == 0:
             writer.writerow([fmt(v) for v in row(model, k * dt, inp, out)])
         if progress_every and k % progress_every == 0:
@@ -235,9 +239,11 @@ def clamp(model, inp: EngineInputs) -> EngineInputs:
 
 def summary(fh, model, where, dt, n_steps, wall, first, last, peak_n, csv_path) -> None:
     def line(label, o):
-        tsfc = o.wf_pph / o.thrust_lbf if o.thrust_lbf > 1e-6 else float("nan")
-        return (f"  {label:<8} N {o.n_pct:6.2f} %  thrust {o.thrust_lbf:8.1f} lbf  "
-                f"fuel {o.wf_pph:7.1f} pph  TSFC {tsfc:.3f} lb/(lbf h)  "
+        tsfc = o.fuel_flow_pph / o.thrust_lbf if o.thrust_lbf > 1e-6 else float("nan")
+        speeds = (f"N {o.n1_pct:6.2f} %" if model.spools == 1
+                  else f"N1 {o.n1_pct:6.2f} %  N2 {o.n2_pct:6.2f} %")
+        return (f"  {label:<8} {speeds}  thrust {o.thrust_lbf:8.1f} lbf  "
+                f"fuel {o.fuel_flow_pph:7.1f} pph  TSFC {tsfc:.3f} lb/(lbf h)  "
                 f"EGT {degR_to_degC(o.egt_degR):6.1f} C  P3 {o.p3_psia:6.2f} psia")
     print(f"{model.p.name}: {where}", file=fh)
     print(f"  {n_steps} steps of {dt:g} s in {wall:.2f} s wall"
@@ -245,6 +251,6 @@ def summary(fh, model, where, dt, n_steps, wall, first, last, peak_n, csv_path) 
     print(line("initial", first), file=fh)
     if n_steps:
         print(line("final", last), file=fh)
-        print(f"  peak N {peak_n:.2f} %", file=fh)
+        print(f"  peak N{'' if model.spools == 1 else '1'} {peak_n:.2f} %", file=fh)
     if csv_path and csv_path != "-":
         print(f"  time history: {csv_path}", file=fh)

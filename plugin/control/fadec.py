@@ -72,7 +72,7 @@ class TurbofanControl:
         r = min(self.k_n1_per_s * (e_n1 - d1), self.k_n1_per_s * (e_n1max - d1),
                 self.k_n2_per_s * (e_n2max - d2), self.k_egt_per_s * e_egt)
         r = max(r, self.k_n2_per_s * (e_n2min - d2))
-        ru = ru * (1.0 + r * dt_s) if r * dt_s > -0.5 else ru * 0.5
+        ru = ru * math.exp(r * dt_s)          # exact for a constant request: rate-independent
         n2c = 100.0 * n2 / n2d / math.sqrt(inp.t2_degR / T_SL_DEGR)
         lo = fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_decel)
         hi = fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_accel)

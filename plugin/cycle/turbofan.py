@@ -157,6 +157,7 @@ class TurbofanOutputs(NamedTuple):
     residual_max: float
     passes: int
     off_map: bool
+    energy_error: float           # (energy in - out) / fuel heat released, see evaluate()
 
     @property
     def egt_degR(self) -> float:
@@ -335,12 +336,19 @@ class TurbofanEngine:
         n2dot = RPM_DOT_PER_BTU_S * (pw_hpt - pw_hpc - offtake - par_hp) / (
             p.hp_inertia_slug_ft2 * n2)
         err = (e_boost, e_hpc, e_hpt, e_lpt, e_core, e_byp)
+        # energy audit of the whole evaluation: what enters (air enthalpy, fuel heat released)
+        # against what leaves (exhaust and bleed enthalpy, heat to metal, shaft losses and
+        # offtake) and what the spools store (their power imbalance)
+        e_in = w2 * h2 + wf * p.combustion_eff * p.fuel_lhv_btu_lbm
+        e_out = (w45 * h5 + w13 * h13 + bleed * h3 + qpc + par_lp + par_hp + offtake
+                 + (pw_lpt - pw_fan - pw_boost - par_lp) + (pw_hpt - pw_hpc - offtake - par_hp))
+        energy_error = (e_in - e_out) / (wf * p.combustion_eff * p.fuel_lhv_btu_lbm)
         out = TurbofanOutputs(
             inp.lever, "run", n1, n2, n1_rel, n2_rel, n1dot, n2dot, wf_pph, w2, bpr,
             p3 / p2, p3, t3, t4, t41, t45, t5, p5, f_core, f_byp, f_core + f_byp,
             w2 * v0 / G_LBM_FT_PER_LBF_S2, bleed, w7, w17, pw_fan, pw_boost, pw_hpc, pw_hpt,
             pw_lpt, offtake, par_lp, par_hp, pr_f, pr_c, pr_h, pr_l,
-            max(abs(e) for e in err), 0, off_map)
+            max(abs(e) for e in err), 0, off_map, energy_error)
         return _Eval(err, out, n1dot, n2dot, qpc, hl_h_new, hl_l_new, idx_h, idx_l, t_mean)
 
     # ----------------------------------------------------------------- balance
@@ -431,7 +439,7 @@ class TurbofanEngine:
     def _evaluate_safe(self, x, n1, n2, wf, tm, s, inp):
         try:
             return self.evaluate(x, n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt, s.idx_lpt, inp)
-        except (ValueError, ZeroDivisionError, OverflowError):
+        except (ValueError, ZeroDivisionError, OverflowError, TypeError):
             return None
 
     def converged(self, s: TurbofanState, inp: EngineInputs, tol: float = 1e-10,
@@ -529,7 +537,7 @@ class TurbofanEngine:
                             p.control.steady_error(loop, inp, o, p.n1_design_rpm,
                                                    p.n2_design_rpm),
                             (ev.hl_hpt - hl_h) * 100.0, (ev.hl_lpt - hl_l) * 100.0]
-        return np.array(r), ev
+        return np.array([float(v) for v in r]), ev      # a complex value (off map) raises here
 
     def _steady_solve(self, z0, inp, loop, tol):
         """Newton with a finite-difference Jacobian; steps are damped on the 2-norm of the
@@ -537,7 +545,7 @@ class TurbofanEngine:
         z = np.array(z0, dtype=float)
         try:
             r, _ = self._steady_residuals(z, inp, loop)
-        except (ValueError, ZeroDivisionError, OverflowError):
+        except (ValueError, ZeroDivisionError, OverflowError, TypeError):
             raise RuntimeError("initial guess off the maps") from None
         free_steps = 3
         for _ in range(60):
@@ -561,7 +569,7 @@ class TurbofanEngine:
                 zn = z + step * dz
                 try:
                     rn, _ = self._steady_residuals(zn, inp, loop)
-                except (ValueError, ZeroDivisionError, OverflowError):
+                except (ValueError, ZeroDivisionError, OverflowError, TypeError):
                     rn = None
                 if rn is not None and np.all(np.isfinite(rn)):
                     if step == 1.0:

@@ -164,6 +164,15 @@ class GexxOutputs(NamedTuple):
         return self.t5_degR
 
     @property
+    def n1_pct(self) -> float:
+        """Single spool: N1 and N2 are both the physical speed in % of design speed."""
+        return self.n_pct
+
+    @property
+    def n2_pct(self) -> float:
+        return self.n_pct
+
+    @property
     def fuel_flow_pph(self) -> float:
         return self.wf_pph
 
@@ -173,6 +182,10 @@ class GexxEngine:
 
     kind = "gexx-turbojet"
     spools = 1
+    extra_columns = ("pnrm_pct", "p3q2", "wf_pph", "a8_in2", "vsv_deg", "n_rpm", "ndot_rpm_s",
+                     "p3_psia", "w2_lbm_s", "thrust_gross_lbf", "ram_drag_lbf", "t3_degR",
+                     "t4_degR", "t41_degR", "t5_degR", "p5_psia", "t7_degR", "p7_psia",
+                     "w7_lbm_s", "bleed_lbm_s", "off_map")
 
     def __init__(self, params: GexxParams) -> None:
         self.p = params
