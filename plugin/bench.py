@@ -60,4 +60,42 @@ def main(args) -> int:
     t0 = time.perf_counter()
     model.initial_state(inp)
     print(f"gexx steady-state initialization: {1e3 * (time.perf_counter() - t0):.1f} ms")
+    bench_turbofan(args)
     return 0
+
+
+def bench_turbofan(args) -> None:
+    """cf6-class: step cost through idle/take-off slams, balance passes and residuals."""
+    import numpy as np
+    from dataclasses import replace
+    from .engines import load_engine
+    from .interfaces import EngineInputs
+    model = load_engine("cf6-class")
+    dt = model.p.native_dt_s
+    inp = EngineInputs(0.0, 14.696 * model.p.inlet_recovery, 518.67, 14.696)
+    t0 = time.perf_counter()
+    state, _ = model.initial_state(inp)
+    t_init = time.perf_counter() - t0
+    levers = (replace(inp, lever=1.0), replace(inp, lever=0.0))
+    period = int(round(10.0 / dt))          # slam every 10 s: the run sees accelerations,
+    steps = max(args.steps, 2 * period)     # decelerations and steady running
+    times, passes, resid = [], [], []
+    for _ in range(args.repeats):
+        s = state
+        t0 = time.perf_counter()
+        for k in range(steps):
+            s, o = model.step(s, levers[(k // period) % 2], dt)
+            passes.append(o.passes)
+            resid.append(o.residual_max)
+        times.append(1e6 * (time.perf_counter() - t0) / steps)
+    r = np.array(resid)
+    pa = np.array(passes)
+    print(f"cf6-class aerothermo step (dt {dt:.5f} s, slams idle<->take-off every 10 s): "
+          f"median {statistics.median(times):.1f} us/step over {args.repeats} x {steps} steps "
+          f"(min {min(times):.1f}, max {max(times):.1f})")
+    print(f"  balance: {model.p.balance_passes} passes per step, Jacobian recomputed in "
+          f"{100.0 * np.mean(pa > model.p.balance_passes):.2f} % of steps "
+          f"(mean {pa.mean():.2f} cycle evaluations per step)")
+    print(f"  continuity residual (max of the six, relative): median {np.median(r):.1e}, "
+          f"99th percentile {np.percentile(r, 99):.1e}, max {r.max():.1e}")
+    print(f"  steady-state initialization (idle, sea level): {1e3 * t_init:.0f} ms")

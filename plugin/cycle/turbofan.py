@@ -220,7 +220,7 @@ class TurbofanEngine:
         return EngineInputs(
             lever=lim("throttle", inp.lever, 0.0, 1.0),
             p2_psia=lim("p2", inp.p2_psia, 1.0, 40.0, " psia"),
-            t2_degR=lim("t2", inp.t2_degR, 370.0, 700.0, " degR"),
+            t2_degR=lim("t2", inp.t2_degR, 340.0, 700.0, " degR"),
             pamb_psia=lim("pamb", inp.pamb_psia, 1.0, 16.0, " psia"),
             v0_ft_s=inp.v0_ft_s,
             bleed_frac=lim("bleed", inp.bleed_frac, 0.0, p.bleed_max_frac),
