@@ -19,7 +19,7 @@ from .units import T_SL_DEGR, P_SL_PSIA, degR_to_degC
 COMMON_COLUMNS = ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct", "thrust_lbf",
                   "fuel_flow_pph", "egt_degR", "tsfc_lbm_lbf_h", "p2_psia", "t2_degR",
                   "pamb_psia")
-KEYS = ("pla", "throttle", "bleed", "cutoff", "starter", "ignition")
+KEYS = ("pla", "throttle", "bleed", "offtake", "cutoff", "starter", "ignition")
 
 
 class UsageError(Exception):
@@ -65,6 +65,8 @@ def parse_events(groups: list[list[str]]) -> list[Event]:
             t = float(g[0])
         except ValueError:
             raise UsageError(f"--at {' '.join(g)}: '{g[0]}' is not a time in seconds") from None
+        if not (math.isfinite(t) and t >= 0.0):
+            raise UsageError(f"--at {g[0]}: the time must be a finite number of seconds >= 0")
         if len(g) < 2:
             raise UsageError(f"--at {g[0]}: give at least one KEY=VALUE")
         for kv in g[1:]:
@@ -115,6 +117,8 @@ def apply(model, inp: EngineInputs, ev: Event) -> EngineInputs:
             if 0.0 <= ev.value <= 1.0 else _warn_throttle(model, inp, ev)
     if ev.key == "bleed":
         return replace(inp, bleed_frac=ev.value)
+    if ev.key == "offtake":
+        return replace(inp, offtake_hp=ev.value)
     return inp   # cutoff=0, starter=0 (checked up front), ignition: no effect while burning
 
 
@@ -175,6 +179,9 @@ def run(args) -> int:
                          "(an engine at rest needs start, windmill and rundown models)")
     events = parse_events(args.at)
     for ev in events:
+        if ev.key == "offtake" and not model.takes_offtake:
+            raise UsageError(f"--at {ev.time_s:g} offtake: {model.p.name} has no shaft power "
+                             "offtake input (its accessory load is fixed)")
         if ev.key in ("cutoff", "starter") and ev.value != 0.0:
             raise UsageError(f"--at {ev.time_s:g} {ev.key}={ev.value:g}: {model.p.name} has no "
                              "sub-idle regimes yet (start, shutdown and windmill come with the "
@@ -186,21 +193,34 @@ def run(args) -> int:
     while pending and pending[0].time_s - dt / 2 <= 0.0:
         inp = apply(model, inp, pending.pop(0))
     inp = clamp(model, inp)
-    if args.init == "time0":
-        if not hasattr(model, "time0_state"):
-            raise UsageError(f"--init time0: only the GEXX engine has the seed's TIME0 balance")
-        state, out = model.time0_state(inp)
-    else:
-        try:
+    try:
+        if args.init == "time0":
+            if not hasattr(model, "time0_state"):
+                raise UsageError("--init time0: only the GEXX engine has the seed's TIME0 balance")
+            if abs(inp.p2_psia - P_SL_PSIA) > 0.01 or abs(inp.t2_degR - T_SL_DEGR) > 0.1:
+                warn("--init time0 uses the seed's sea-level static guess tables; away from sea "
+                     "level it starts off balance (use --init running)")
+            state, out = model.time0_state(inp)
+        else:
             state, out = model.initial_state(inp, running=True)
-        except RuntimeError as exc:
-            raise UsageError(str(exc)) from None
+    except (RuntimeError, ValueError, ZeroDivisionError, OverflowError) as exc:
+        raise UsageError(f"no steady state at this condition: {exc}") from None
 
     n_steps = int(math.floor(args.until / dt + 1e-9))
+    if n_steps > 10_000_000:
+        raise UsageError(f"--until {args.until:g} at --dt {dt:g} is {n_steps} steps; "
+                         "at most 10,000,000 per run")
+    late = [e for e in pending if e.time_s - dt / 2 > (n_steps - 1) * dt + 1e-12]
+    if late:
+        warn(f"{len(late)} --at event(s) at or after {late[0].time_s:g} s fall after the last "
+             f"step (--until {args.until:g}) and are not applied")
     sink = None
     writer = None
     if args.csv:
-        sink = sys.stdout if args.csv == "-" else open(args.csv, "w", newline="")
+        try:
+            sink = sys.stdout if args.csv == "-" else open(args.csv, "w", newline="")
+        except OSError as exc:
+            raise UsageError(f"--csv {args.csv}: cannot write: {exc.strerror}") from None
         writer = csv.writer(sink, lineterminator="\n")
         writer.writerow(columns(model))
         writer.writerow([fmt(v) for v in row(model, 0.0, inp, out)])

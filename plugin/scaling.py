@@ -31,6 +31,9 @@ def scale_engine(base, *, name: str, flow_factor: float | None, rated_thrust_lbf
                  mass_exponent: float, base_name: str):
     """A new model of the same kind as base, k times its flow (k given, or from a rated thrust)."""
     p = base.p
+    if not hasattr(p, "scaling"):
+        raise ConfigError(f"{name}: flow scaling is available for GEXX-type engines; "
+                          f"'{base_name}' ({base.kind}) is sized from its own design data instead")
     if p.scaling.flow_factor != 1.0:
         raise ConfigError(f"{name}: base engine '{base_name}' is itself scaled; scale the original")
     if flow_factor is None:

@@ -20,6 +20,10 @@ T_SL_DEGR = 518.67
 def degR_to_degC(t_degR: float) -> float:
     return t_degR / DEGR_PER_K - 273.15
 
+
+def degC_to_degR(t_degC: float) -> float:
+    return (t_degC + 273.15) * DEGR_PER_K
+
 # Shaft dynamics (AIR4548B Eq. 2): ndot [rpm/s] = power [Btu/s] * this / (J [slug ft^2] * n [rpm])
 RPM_DOT_PER_BTU_S = J_FT_LBF_PER_BTU * (60.0 / (2.0 * 3.141592653589793)) ** 2
 HP_PER_BTU_S = 1.0 / 0.7068          # 1 Btu/s = 1.4149 hp

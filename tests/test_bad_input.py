@@ -101,3 +101,57 @@ def test_bad_options_exit_2_without_traceback(args, expect):
     assert proc.returncode == 2, proc.stderr
     assert "Traceback" not in proc.stderr
     assert expect in proc.stderr, proc.stderr
+
+
+@pytest.mark.parametrize("args,expect", [
+    (["engine", "gexx", "--csv", "/proc/no/such/dir.csv"], "--csv /proc/no/such/dir.csv: cannot write"),
+    (["engine", "gexx", "--p2-psia", "2", "--pamb-psia", "14"], "no steady state at this condition"),
+    (["engine", "cf6-class", "--p2-psia", "2", "--pamb-psia", "14"], "no steady state at this condition"),
+    (["engine", "gexx", "--at", "nan", "pla=80"], "must be a finite number"),
+    (["engine", "gexx", "--until", "1e6", "--dt", "1e-4"], "at most 10,000,000 per run"),
+    (["engine", "gexx", "--at", "0", "offtake=100"], "no shaft power offtake input"),
+    (["engine", "cf6-class", "--init", "time0"], "only the GEXX engine"),
+])
+def test_more_bad_options(args, expect):
+    proc = run_cli(*args, check=False)
+    assert proc.returncode == 2, proc.stderr
+    assert "Traceback" not in proc.stderr and "Warning" not in proc.stderr
+    assert expect in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_events_after_the_end_are_warned():
+    proc = run_cli("engine", "gexx", "--until", "1", "--at", "5", "pla=80")
+    assert "fall after the last step" in proc.stderr
+
+
+def copy_cf6(tmp_path):
+    dst = tmp_path / "engines"
+    shutil.copytree(ROOT / "engines" / "cf6-class", dst / "cf6-class")
+    shutil.copytree(ROOT / "engines" / "gexx", dst / "gexx")    # its maps are shared
+    return dst / "cf6-class"
+
+
+@pytest.mark.parametrize("file,old,new,expect", [
+    ("control.toml", "ru_decel = [", "ru_decel = [99.0, ", "expected 7 values, got 8"),
+    ("control.toml", "ru_decel = [11.7,", "ru_decel = [60.0,", "must lie below ru_accel"),
+    ("engine.toml", "passes = 3 ", "passes = 2.5 ", "must be a whole number of passes"),
+    ("engine.toml", "thrust_target_lbf = 58000.0", "thrust_target_lbf = 158000.0",
+     "not reachable with this cycle"),
+    ("engine.toml", "bpr = 5.15", "bpr = -5.15", "key 'design.bpr': -5.15 is outside"),
+])
+def test_malformed_turbofan_data_is_refused(tmp_path, file, old, new, expect):
+    folder = copy_cf6(tmp_path)
+    edit(folder / file, old, new)
+    proc = run_cli("engine", str(folder), check=False)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert expect in proc.stderr, proc.stderr
+
+
+def test_scaling_a_turbofan_is_refused_clearly(tmp_path):
+    folder = tmp_path / "big-fan"
+    folder.mkdir()
+    (folder / "engine.toml").write_text('kind = "scaled"\nname = "big"\nbase = "cf6-class"\n'
+                                        'flow_factor = 1.2\n')
+    proc = run_cli("engine", str(folder), check=False)
+    assert proc.returncode == 2 and "sized from its own design data" in proc.stderr

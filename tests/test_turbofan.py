@@ -148,16 +148,38 @@ def reference_slam(fan):
     return slam(fan, 1.0 / 120.0, check_converged=True)
 
 
-def test_fixed_pass_balance_against_fully_converged(fan, reference_slam):
+def test_fixed_pass_balance_through_slams(reference_slam):
     _, worst = reference_slam
     assert worst < 0.01                       # through the slams: 1 % of rated thrust
-    inp = at(fan, 35000.0, 0.8, 0.7)
-    s, _ = fan.initial_state(inp)
-    for _ in range(50):
+
+
+@pytest.mark.parametrize("alt,mach,thr", [(0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.0, 0.3, 0.6),
+                                          (20000.0, 0.5, 0.8), (35000.0, 0.8, 0.7),
+                                          (41000.0, 0.85, 1.0)])
+def test_fixed_pass_balance_at_steady_states(fan, alt, mach, thr):
+    """Start off balance (the steady state of another lever), run to steady running, compare."""
+    inp = at(fan, alt, mach, thr)
+    s, _ = fan.initial_state(replace(inp, lever=max(0.0, thr - 0.1)))
+    for _ in range(int(25.0 / fan.p.native_dt_s)):
         s, o = fan.step(s, inp, fan.p.native_dt_s)
     c = fan.converged(s, inp)
-    assert o.thrust_lbf == pytest.approx(c.thrust_lbf, rel=1e-3)
-    assert o.w2_lbm_s == pytest.approx(c.w2_lbm_s, rel=1e-3)
+    for name in ("thrust_lbf", "w2_lbm_s", "p3_psia", "t45_degR", "bpr"):
+        assert getattr(o, name) == pytest.approx(getattr(c, name), rel=1e-3), name
+
+
+def test_bleed_and_offtake(fan):
+    clean = fan.initial_state(at(fan, 0.0, 0.0, 1.0))[1]
+    loaded = fan.initial_state(at(fan, 0.0, 0.0, 1.0, bleed=0.05, offtake=300.0))[1]
+    assert loaded.bleed_lbm_s == pytest.approx(0.05 * (loaded.w2_lbm_s / (1 + loaded.bpr)))
+    assert loaded.pw_offtake_btu_s == pytest.approx(300.0 * 0.7068)
+    w_in = loaded.w2_lbm_s - loaded.bleed_lbm_s + loaded.wf_pph / S_PER_H
+    assert loaded.w_core_exit_lbm_s + loaded.w_bypass_exit_lbm_s == pytest.approx(w_in, rel=1e-3)
+    assert loaded.pw_hpt_btu_s == pytest.approx(
+        loaded.pw_hpc_btu_s + loaded.pw_offtake_btu_s + loaded.pw_parasitic_hp_btu_s, rel=1e-3)
+    # at the same fan speed the core works harder: more fuel, hotter, less thrust
+    assert loaded.n1_pct == pytest.approx(clean.n1_pct, abs=1e-6)
+    assert loaded.wf_pph > clean.wf_pph and loaded.egt_degR > clean.egt_degR
+    assert loaded.thrust_lbf < clean.thrust_lbf
 
 
 def test_slam_acceleration_meets_33_73(reference_slam):

@@ -90,6 +90,7 @@ class TurbofanParams:
     balance_passes: int
     broyden_damping: float
     refresh_residual: float
+    input_ranges: tuple[float, float, float, float, float, float]   # P2, T2, Pamb min/max
     design_summary: tuple[tuple[str, float], ...] = ()
 
 
@@ -185,6 +186,7 @@ class _Eval(NamedTuple):
 class TurbofanEngine:
     kind = "turbofan"
     spools = 2
+    takes_offtake = True
     extra_columns = ("bpr", "opr", "thrust_core_lbf", "thrust_bypass_lbf", "n1_rpm", "n2_rpm",
                      "n1dot_rpm_s", "n2dot_rpm_s", "w2_lbm_s", "p3_psia", "t3_degR", "t4_degR",
                      "t41_degR", "t45_degR", "t5_degR", "p5_psia", "ram_drag_lbf",
@@ -206,6 +208,7 @@ class TurbofanEngine:
 
     def clamp_inputs(self, inp: EngineInputs) -> tuple[EngineInputs, list[str]]:
         p = self.p
+        p2_lo, p2_hi, t2_lo, t2_hi, pa_lo, pa_hi = p.input_ranges
         msgs: list[str] = []
 
         def lim(name, v, lo, hi, unit=""):
@@ -219,9 +222,9 @@ class TurbofanEngine:
 
         return EngineInputs(
             lever=lim("throttle", inp.lever, 0.0, 1.0),
-            p2_psia=lim("p2", inp.p2_psia, 1.0, 40.0, " psia"),
-            t2_degR=lim("t2", inp.t2_degR, 340.0, 700.0, " degR"),
-            pamb_psia=lim("pamb", inp.pamb_psia, 1.0, 16.0, " psia"),
+            p2_psia=lim("p2", inp.p2_psia, p2_lo, p2_hi, " psia"),
+            t2_degR=lim("t2", inp.t2_degR, t2_lo, t2_hi, " degR"),
+            pamb_psia=lim("pamb", inp.pamb_psia, pa_lo, pa_hi, " psia"),
             v0_ft_s=inp.v0_ft_s,
             bleed_frac=lim("bleed", inp.bleed_frac, 0.0, p.bleed_max_frac),
             offtake_hp=lim("offtake", inp.offtake_hp, 0.0, p.offtake_max_hp, " hp"),
@@ -230,10 +233,9 @@ class TurbofanEngine:
     # ----------------------------------------------------------------- cycle
     def evaluate(self, x, n1: float, n2: float, wf_pph: float, tm: float, hl_h: float,
                  hl_l: float, idx_h, idx_l, inp: EngineInputs, steady: bool = False) -> _Eval:
-        """steady: heat soak off (metal at the mean gas temperature) and the turbine curves
-        bisected rather than stepped from the remembered index."""
         """The cycle at balance independents x, speeds, fuel flow and lagged quantities: the six
-        continuity errors, derivatives, next lagged values and the outputs."""
+        continuity errors, derivatives, next lagged values and the outputs. steady: heat soak off
+        (metal at the mean gas temperature), turbine curves bisected, not stepped."""
         p = self.p
         gas = p.gas
         gh_f, bpr, gh_b, gh_c, pr_h, pr_l = x
@@ -457,6 +459,10 @@ class TurbofanEngine:
 
     # ----------------------------------------------------------------- steady state
     def initial_state(self, inp: EngineInputs, *, running: bool = True, tol: float = 1e-10):
+        with np.errstate(all="ignore"):          # trial points off the maps are rejected anyway
+            return self._initial_state(inp, running, tol)
+
+    def _initial_state(self, inp: EngineInputs, running: bool, tol: float):
         """Steady state at this flight condition and throttle, solved directly: Newton on the six
         continuity errors, both spool accelerations, the governing control loop's error and the
         turbine loss fixed points, with the control's limiters as an active set."""

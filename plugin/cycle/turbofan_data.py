@@ -14,9 +14,9 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..config import Section, load, num, open_section
+from ..config import ConfigError, Section, load, num, open_section
 from ..control.fadec import TurbofanControl
-from ..units import P_SL_PSIA, T_SL_DEGR
+from ..units import BTU_S_PER_HP, P_SL_PSIA, T_SL_DEGR, degC_to_degR
 from .compressor import CompressorMap
 from .gas import GasModel
 from .maps import ScaledCompressor, ScaledTurbine
@@ -100,9 +100,19 @@ class Limits:
 
 @dataclass(frozen=True, slots=True)
 class Balance:
-    passes: float = num(1, 3)
+    passes: float = num(1, 3)            # an integer, checked by the loader
     broyden_damping: float = num(0, 1)
     jacobian_refresh_residual: float = num(1e-8, 1)
+
+
+@dataclass(frozen=True, slots=True)
+class InputRangesTF:
+    p2_min_psia: float = num(0.1, 100)
+    p2_max_psia: float = num(0.1, 100)
+    t2_min_degR: float = num(100, 1000)
+    t2_max_degR: float = num(100, 1000)
+    pamb_min_psia: float = num(0.1, 100)
+    pamb_max_psia: float = num(0.1, 100)
 
 
 @dataclass(frozen=True, slots=True)
@@ -166,7 +176,7 @@ def design_cycle(gas, d: Design, t4: float, los: Losses, air: AirSystem, bur: Bu
     t41 = gas.t_products(h41, far41, gas.t_from_hj_turbine_inlet)
     pw_hpc = w21 * dh_c
     par_hp = sh.hp_parasitic_frac * pw_hpc
-    pw_hpt = pw_hpc + par_hp + air.offtake_design_hp * 0.7068
+    pw_hpt = pw_hpc + par_hp + air.offtake_design_hp * BTU_S_PER_HP
     dh_h = pw_hpt / w41
     pr_h = _turbine_pr(gas, h41, t41, far41, d.hpt_eff, dh_h)
     w45 = w41 + wc2
@@ -212,6 +222,10 @@ def load_turbofan(folder: Path, top: Section) -> TurbofanEngine:
     lim = load(Limits, top.section("limits"))
     bal = load(Balance, top.section("balance"))
     md = load(MapDesign, top.section("map_design"))
+    rng = load(InputRangesTF, top.section("inputs"))
+    if bal.passes != int(bal.passes):
+        raise ConfigError(f"{folder / 'engine.toml'}: key 'balance.passes': must be a whole number "
+                          f"of passes (1, 2 or 3), got {bal.passes}")
     top.finish()
     # burner exit temperature for the target thrust (bisection: thrust rises with t4)
     lo, hi = 1800.0, 3800.0
@@ -274,7 +288,9 @@ def load_turbofan(folder: Path, top: Section) -> TurbofanEngine:
         hl_hpt_design=hl_h, hl_lpt_design=hl_l, idx_hpt_design=idx_h, idx_lpt_design=idx_l,
         wf_design_pph=c["wf"] * 3600.0, balance_passes=int(bal.passes),
         broyden_damping=bal.broyden_damping,
-        refresh_residual=bal.jacobian_refresh_residual, design_summary=summary)
+        refresh_residual=bal.jacobian_refresh_residual, input_ranges=(
+            rng.p2_min_psia, rng.p2_max_psia, rng.t2_min_degR, rng.t2_max_degR, rng.pamb_min_psia,
+            rng.pamb_max_psia), design_summary=summary)
     return TurbofanEngine(params)
 
 
@@ -286,4 +302,4 @@ def _with_limits(control: TurbofanControl, lim: Limits) -> TurbofanControl:
     """The red lines of engine.toml are the control's limiter set points."""
     from dataclasses import replace
     return replace(control, n1_max_pct=lim.n1_max_pct, n2_max_pct=lim.n2_max_pct,
-                   egt_max_degR=(lim.egt_max_degC + 273.15) * 1.8)
+                   egt_max_degR=degC_to_degR(lim.egt_max_degC))

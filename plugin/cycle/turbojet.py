@@ -21,7 +21,7 @@ from ..config import num, nums
 from ..control.gexx import GexxControl
 from ..interfaces import EngineInputs
 from ..tables import fct
-from ..units import G_LBM_FT_PER_LBF_S2, S_PER_H
+from ..units import G_LBM_FT_PER_LBF_S2, S_PER_H, T_SL_DEGR
 from .burner import Burner
 from .compressor import CompressorMap
 from .gas import GasModel
@@ -182,6 +182,7 @@ class GexxEngine:
 
     kind = "gexx-turbojet"
     spools = 1
+    takes_offtake = False
     extra_columns = ("pnrm_pct", "p3q2", "wf_pph", "a8_in2", "vsv_deg", "n_rpm", "ndot_rpm_s",
                      "p3_psia", "w2_lbm_s", "thrust_gross_lbf", "ram_drag_lbf", "t3_degR",
                      "t4_degR", "t41_degR", "t5_degR", "p5_psia", "t7_degR", "p7_psia",
@@ -378,7 +379,7 @@ class GexxEngine:
         p, t = self.p, self.p.time0
         k = p.scaling.flow_factor
         pla = inp.lever
-        theta = inp.t2_degR / 518.67
+        theta = inp.t2_degR / T_SL_DEGR
 
         def tab(ys: tuple[float, ...]) -> float:
             return fct(pla, t.pla0, t.dpla, ys)
@@ -461,6 +462,11 @@ class GexxEngine:
 
     def initial_state(self, inp: EngineInputs, *, running: bool = True,
                       tol: float = 1e-10) -> tuple[GexxState, GexxOutputs]:
+        with np.errstate(all="ignore"):          # trial points off the maps are rejected anyway
+            return self._initial_state(inp, running, tol)
+
+    def _initial_state(self, inp: EngineInputs, running: bool,
+                       tol: float) -> tuple[GexxState, GexxOutputs]:
         """Steady state at this flight condition and lever, solved directly (Newton on the
         stationarity of one step; no marching in time). Actuator limits are honoured: if the fuel
         or nozzle loop cannot null its error inside its limits, it rests on the limit."""
