@@ -22,3 +22,14 @@ class EngineInputs:
     v0_ft_s: float = 0.0
     bleed_frac: float = 0.0
     offtake_hp: float = 0.0
+
+
+def limit(msgs: list[str], name: str, v: float, lo: float, hi: float, unit: str = "") -> float:
+    """v held inside [lo, hi]; a message naming the limit is added when it is not."""
+    if v < lo:
+        msgs.append(f"{name} = {v:g}{unit} is below the minimum {lo:g}{unit}; set to {lo:g}")
+        return lo
+    if v > hi:
+        msgs.append(f"{name} = {v:g}{unit} exceeds the maximum {hi:g}{unit}; set to {hi:g}")
+        return hi
+    return v

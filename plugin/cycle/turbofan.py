@@ -22,12 +22,13 @@ from typing import NamedTuple
 import numpy as np
 
 from ..control.fadec import TurbofanControl
-from ..interfaces import EngineInputs
+from ..interfaces import EngineInputs, limit
 from ..units import (BTU_S_PER_HP, G_LBM_FT_PER_LBF_S2, P_SL_PSIA, RPM_DOT_PER_BTU_S, S_PER_H,
                      T_SL_DEGR)
 from .gas import GasModel
 from .maps import ScaledCompressor, ScaledTurbine
 from .nozzle import convergent_flow, convergent_gross_thrust
+from .solver import newton
 from .thermo import compress, expand_ideal
 
 N_BAL = 6   # continuity balances
@@ -212,13 +213,7 @@ class TurbofanEngine:
         msgs: list[str] = []
 
         def lim(name, v, lo, hi, unit=""):
-            if v < lo:
-                msgs.append(f"{name} = {v:g}{unit} is below the minimum {lo:g}{unit}; set to {lo:g}")
-                return lo
-            if v > hi:
-                msgs.append(f"{name} = {v:g}{unit} exceeds the maximum {hi:g}{unit}; set to {hi:g}")
-                return hi
-            return v
+            return limit(msgs, name, v, lo, hi, unit)
 
         return EngineInputs(
             lever=lim("throttle", inp.lever, 0.0, 1.0),
@@ -546,53 +541,10 @@ class TurbofanEngine:
         return np.array([float(v) for v in r]), ev      # a complex value (off map) raises here
 
     def _steady_solve(self, z0, inp, loop, tol):
-        """Newton with a finite-difference Jacobian; steps are damped on the 2-norm of the
-        residuals, with a few undamped (non-monotone) steps allowed across map kinks."""
-        z = np.array(z0, dtype=float)
         try:
-            r, _ = self._steady_residuals(z, inp, loop)
-        except (ValueError, ZeroDivisionError, OverflowError, TypeError):
-            raise RuntimeError("initial guess off the maps") from None
-        free_steps = 3
-        for _ in range(60):
-            norm = float(np.max(np.abs(r)))
-            if norm < tol:
-                return z
-            n = len(z)
-            jac = np.empty((n, n))
-            for j in range(n):
-                h = 1e-7 * max(abs(z[j]), 1e-3)
-                zp = z.copy()
-                zp[j] += h
-                jac[:, j] = (self._steady_residuals(zp, inp, loop)[0] - r) / h
-            try:
-                dz = np.linalg.solve(jac, -r)
-            except np.linalg.LinAlgError:
-                break
-            r2 = float(r @ r)
-            step, best = 1.0, None
-            for _ in range(20):
-                zn = z + step * dz
-                try:
-                    rn, _ = self._steady_residuals(zn, inp, loop)
-                except (ValueError, ZeroDivisionError, OverflowError, TypeError):
-                    rn = None
-                if rn is not None and np.all(np.isfinite(rn)):
-                    if step == 1.0:
-                        best = (zn, rn)
-                    if float(rn @ rn) < r2:
-                        best = (zn, rn)
-                        break
-                step *= 0.5
-            else:
-                if best is None or free_steps == 0:
-                    break
-                free_steps -= 1          # no decrease along the direction: take the full step
-            z, r = best
-        norm = float(np.max(np.abs(r)))
-        if norm < 1e-7:
-            return z
-        raise RuntimeError(f"{self.p.name}: steady state not converged (residual {norm:.3g})")
+            return newton(lambda z: self._steady_residuals(z, inp, loop)[0], z0, tol, accept=1e-7)
+        except RuntimeError as exc:
+            raise RuntimeError(f"{self.p.name}: {exc}") from None
 
     def _state_at(self, z, inp):
         p = self.p

@@ -19,13 +19,14 @@ import numpy as np
 
 from ..config import num, nums
 from ..control.gexx import GexxControl
-from ..interfaces import EngineInputs
+from ..interfaces import EngineInputs, limit
 from ..tables import fct
 from ..units import G_LBM_FT_PER_LBF_S2, S_PER_H, T_SL_DEGR
 from .burner import Burner
 from .compressor import CompressorMap
 from .gas import GasModel
 from .nozzle import Nozzle
+from .solver import newton
 from .turbine import TurbineMap
 from .volume import Volume, exhaust_substeps
 
@@ -214,13 +215,7 @@ class GexxEngine:
         msgs: list[str] = []
 
         def lim(name: str, v: float, lo: float, hi: float, unit: str) -> float:
-            if v < lo:
-                msgs.append(f"{name} = {v:g}{unit} is below the minimum {lo:g}{unit}; set to {lo:g}")
-                return lo
-            if v > hi:
-                msgs.append(f"{name} = {v:g}{unit} exceeds the maximum {hi:g}{unit}; set to {hi:g}")
-                return hi
-            return v
+            return limit(msgs, name, v, lo, hi, unit)
 
         out = EngineInputs(
             lever=lim("pla", inp.lever, r.pla_min, r.pla_max, ""),
@@ -501,36 +496,9 @@ class GexxEngine:
         return s, out
 
     def _newton(self, x, inp: EngineInputs, fixed: dict[int, float], tol: float):
-        x = x.copy()
-        r, _ = self._residuals(x, inp, fixed)
-        norm = float(np.max(np.abs(r)))
-        for _ in range(40):
-            if norm < tol:
-                return x
-            n = len(x)
-            jac = np.empty((n, n))
-            for j in range(n):
-                h = 1e-7 * max(abs(x[j]), 1e-3)
-                xp = x.copy()
-                xp[j] += h
-                jac[:, j] = (self._residuals(xp, inp, fixed)[0] - r) / h
-            try:
-                dx = np.linalg.solve(jac, -r)
-            except np.linalg.LinAlgError:
-                break
-            step = 1.0
-            for _ in range(12):
-                xn = x + step * dx
-                if np.all(xn[[0, 3, 4, 5, 6, 7, 8, 9]] > 0):
-                    rn, _ = self._residuals(xn, inp, fixed)
-                    nn = float(np.max(np.abs(rn)))
-                    if np.isfinite(nn) and nn < norm:
-                        break
-                step *= 0.5
-            else:
-                break
-            x, r, norm = xn, rn, nn
-        if norm < 1e-6:
-            return x
-        raise RuntimeError(f"{self.p.name}: steady state not converged at {inp} "
-                           f"(residual {norm:.3g})")
+        positive = [0, 3, 4, 5, 6, 7, 8, 9]       # speed, P5Q, temperatures, flows, P, WF, A8
+        try:
+            return newton(lambda z: self._residuals(z, inp, fixed)[0], x, tol, accept=1e-6,
+                          admissible=lambda z: bool(np.all(z[positive] > 0)))
+        except RuntimeError as exc:
+            raise RuntimeError(f"{self.p.name}: {exc} at {inp}") from None
