@@ -66,3 +66,30 @@ def test_thrust_lapse_and_plausible_sls_figures(gexx):
     # thrust falls with altitude, TSFC rises with flight speed
     assert cruise.thrust_lbf < 0.4 * sls.thrust_lbf
     assert cruise.wf_pph / cruise.thrust_lbf > sls.wf_pph / sls.thrust_lbf
+
+
+@pytest.mark.parametrize("name", ["gexx", "cf6-class"])
+def test_models_never_raise_on_physics(name):
+    """Abrupt or impossible engine-face conditions: the model holds or flags, never raises; after
+    a reposition (face and ambient pressure jump together) and back it recovers."""
+    import math
+    from dataclasses import replace
+    from plugin.engines import load_engine
+    m = load_engine(name)
+    inp = EngineInputs(m.lever_range[1], 14.696, 518.67, 14.696)
+    s0, _ = m.initial_state(inp)
+    rated = 2100.0 if name == "gexx" else 58000.0
+    for case in (dict(p2_psia=3.0, pamb_psia=3.0), dict(p2_psia=3.0), dict(pamb_psia=30.0),
+                 dict(t2_degR=390.0)):
+        s = s0
+        for _ in range(100):
+            s, o = m.step(s, replace(inp, **case), m.p.native_dt_s)
+        for f in o._fields:
+            v = getattr(o, f)
+            assert isinstance(v, (int, float, str, bool)), (case, f)
+            assert not isinstance(v, float) or math.isfinite(v), (case, f)
+        if case == dict(p2_psia=3.0, pamb_psia=3.0):
+            for _ in range(int(40.0 / m.p.native_dt_s)):
+                s, o = m.step(s, inp, m.p.native_dt_s)
+            assert not o.off_map
+            assert o.thrust_lbf == pytest.approx(rated, rel=0.02)

@@ -80,6 +80,8 @@ class CompressorMap:
     pnrm0_pct: float = num(-100, 100)
     dpnrm_pct: float = num(1e-3, 100)
     gh_ll_design: float = num(1e-6, 100)
+    gh_min: float = num(-10, 10)
+    gh_max: float = num(-10, 10)
     flow_scalar: float = num(1e-6, 1e6)
     wqn: tuple[float, ...] = nums(min_len=3)
     xm_ll: tuple[float, ...] = nums("wqn")

@@ -28,10 +28,19 @@ from ..units import (BTU_S_PER_HP, G_LBM_FT_PER_LBF_S2, P_SL_PSIA, RPM_DOT_PER_B
 from .gas import GasModel
 from .maps import ScaledCompressor, ScaledTurbine
 from .nozzle import convergent_flow, convergent_gross_thrust
-from .solver import newton
+from .solver import OFF_MAP, newton
 from .thermo import compress, expand_ideal
 
 N_BAL = 6   # continuity balances
+
+
+def _inverse(jac: np.ndarray) -> np.ndarray:
+    """Inverse of the balance Jacobian; its pseudo-inverse where a map is read on a clamped (flat)
+    stretch and one independent has lost its influence."""
+    try:
+        return np.linalg.inv(jac)
+    except np.linalg.LinAlgError:
+        return np.linalg.pinv(jac)
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,6 +124,7 @@ class TurbofanState(NamedTuple):
     ctrl_ru: float              # control: fuel-flow ratio units Wf/P3 (pph/psia)
     p3_psia: float              # last evaluation's measurements the control reads
     egt_degR: float
+    last_out: object = None     # outputs of the last evaluation: held if a step fails
 
 
 class TurbofanOutputs(NamedTuple):
@@ -363,12 +373,39 @@ class TurbofanEngine:
 
     def step(self, s: TurbofanState, inp: EngineInputs, dt_s: float):
         p = self.p
-        if dt_s > p.max_step_s * (1.0 + 1e-9):
-            n = math.ceil(dt_s / p.max_step_s - 1e-9)
-            for _ in range(n):
-                s, out = self._step(s, inp, dt_s / n)
-            return s, out
-        return self._step(s, inp, dt_s)
+        try:
+            if dt_s > p.max_step_s * (1.0 + 1e-9):
+                n = math.ceil(dt_s / p.max_step_s - 1e-9)
+                for _ in range(n):
+                    s, out = self._step(s, inp, dt_s / n)
+                return s, out
+            return self._step(s, inp, dt_s)
+        except OFF_MAP + (np.linalg.LinAlgError,):
+            return self._recover(s, inp, dt_s)
+
+    def _recover(self, s: TurbofanState, inp: EngineInputs, dt_s: float):
+        """A step that cannot be balanced (after an abrupt change of the engine face, or inputs
+        that admit no flow): restart the balance from the design independents with a fresh
+        Jacobian at the current speeds and fuel; failing that, hold the last state. Either way
+        the step is flagged off_map; the model never raises."""
+        p = self.p
+        try:
+            x = p.x_design
+            for _ in range(12):
+                jac, ev = self.jacobian(x, s.n1_rpm, s.n2_rpm, s.wf_pph, s.tm_burner_degR,
+                                        p.hl_hpt_design, p.hl_lpt_design, p.idx_hpt_design,
+                                        p.idx_lpt_design, inp, True)
+                if ev.out.residual_max < 1e-6:
+                    break
+                x = self._limited(x, (_inverse(jac) @ np.array(ev.err)).tolist())
+            out = ev.out._replace(off_map=True)
+            new = s._replace(x=x, jac=jac, jinv=_inverse(jac), hl_hpt=ev.hl_hpt,
+                             hl_lpt=ev.hl_lpt, idx_hpt=ev.idx_hpt, idx_lpt=ev.idx_lpt,
+                             n1dot_rpm_s=0.0, n2dot_rpm_s=0.0, p3_psia=out.p3_psia,
+                             egt_degR=out.t45_degR, last_out=out)
+            return new, out
+        except OFF_MAP + (np.linalg.LinAlgError,):
+            return s, s.last_out._replace(off_map=True)
 
     def _step(self, s: TurbofanState, inp: EngineInputs, dt_s: float):
         """Integrate speeds and metal temperature over the step (derivatives at its start), run
@@ -388,7 +425,7 @@ class TurbofanEngine:
                 x = prev[0] if prev is not None else s.x
                 jac, ev = self.jacobian(x, n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt,
                                         s.idx_lpt, inp)
-                jinv = np.linalg.inv(jac)
+                jinv = _inverse(jac)
                 prev = None
             e = np.array(ev.err)
             if prev is not None:                      # damped Broyden update, AIR4548B Eq. 14
@@ -403,7 +440,7 @@ class TurbofanEngine:
                     if abs(denom) > 1e-12 * ss:
                         jinv = jinv - np.outer(hu, sx @ jinv) / denom
                     else:
-                        jinv = np.linalg.inv(jac)
+                        jinv = _inverse(jac)
             prev = (x, e)
             x = self._limited(x, (jinv @ e).tolist())
         refreshed = False
@@ -412,13 +449,13 @@ class TurbofanEngine:
             # rare: counted in the outputs) and take its Newton step for the next frame
             jac, ev2 = self.jacobian(prev[0], n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt,
                                      s.idx_lpt, inp)
-            jinv = np.linalg.inv(jac)
+            jinv = _inverse(jac)
             x = self._limited(prev[0], (jinv @ np.array(ev2.err)).tolist())
             refreshed = True
         out = ev.out._replace(passes=p.balance_passes + (N_BAL + 1 if refreshed else 0))
         new = TurbofanState(n1, n2, ev.n1dot, ev.n2dot, tm, ev.qpc, ev.hl_hpt, ev.hl_lpt,
                             ev.idx_hpt, ev.idx_lpt, x, jac, jinv, wf, ru,
-                            out.p3_psia, out.t45_degR)
+                            out.p3_psia, out.t45_degR, out)
         return new, out
 
     # largest change of each balance independent in one Newton step
@@ -449,7 +486,7 @@ class TurbofanEngine:
                                     s.hl_lpt, s.idx_hpt, s.idx_lpt, inp)
             if ev.out.residual_max < tol:
                 return ev.out
-            x = tuple(np.subtract(x, np.linalg.solve(jac, np.array(ev.err))))
+            x = tuple((np.array(x) - _inverse(jac) @ np.array(ev.err)).tolist())
         raise RuntimeError(f"{self.p.name}: balance did not converge")
 
     # ----------------------------------------------------------------- steady state
@@ -556,6 +593,6 @@ class TurbofanEngine:
         jac, ev = self.jacobian(x, n1, n2, wf, tm, hl_h, hl_l, ev.idx_hpt, ev.idx_lpt, inp)
         out = ev.out._replace(passes=0)
         s = TurbofanState(n1, n2, ev.n1dot, ev.n2dot, tm, ev.qpc, hl_h, hl_l, ev.idx_hpt,
-                          ev.idx_lpt, x, jac, np.linalg.inv(jac), wf, wf / out.p3_psia,
-                          out.p3_psia, out.t45_degR)
+                          ev.idx_lpt, x, jac, _inverse(jac), wf, wf / out.p3_psia,
+                          out.p3_psia, out.t45_degR, out)
         return s, out

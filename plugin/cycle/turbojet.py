@@ -26,7 +26,7 @@ from .burner import Burner
 from .compressor import CompressorMap
 from .gas import GasModel
 from .nozzle import Nozzle
-from .solver import newton
+from .solver import OFF_MAP, newton
 from .turbine import TurbineMap
 from .volume import Volume, exhaust_substeps
 
@@ -126,6 +126,7 @@ class GexxState(NamedTuple):
     p3q2: float = 0.0            # P3/P2 of the last evaluation (what the control measures)
     ctrl_elapsed_s: float = 0.0  # time since the last control update
     hold_speed: bool = False     # the next step keeps n_rpm (TIME0 puts the speed back)
+    last_out: object = None      # outputs of the last evaluation: held if a step fails
 
 
 class GexxOutputs(NamedTuple):
@@ -237,13 +238,31 @@ class GexxEngine:
         than once per cycle evaluation, and acting less often than its sample period would make
         results depend on the host's rate)."""
         p = self.p
-        if dt_s > p.max_step_s * (1.0 + 1e-9):
-            n_sub = math.ceil(dt_s / p.max_step_s - 1e-9)
-            h = dt_s / n_sub
-            for _ in range(n_sub):
-                s, out = self._step(s, inp, h)
-            return s, out
-        return self._step(s, inp, dt_s)
+        try:
+            if dt_s > p.max_step_s * (1.0 + 1e-9):
+                n_sub = math.ceil(dt_s / p.max_step_s - 1e-9)
+                h = dt_s / n_sub
+                for _ in range(n_sub):
+                    s, out = self._step(s, inp, h)
+                return s, out
+            return self._step(s, inp, dt_s)
+        except OFF_MAP:
+            return self._recover(s, inp, dt_s)
+
+    def _recover(self, s: GexxState, inp: EngineInputs, dt_s: float):
+        """A step that cannot be evaluated (the guesses ran off the maps after an abrupt change,
+        or the inputs admit no flow): restart the use-before-calculated guesses and the volume
+        from TIME0's tables at the current speed, fuel and metal temperature; failing that, hold
+        the last state. Either way the step is flagged off_map; the model never raises."""
+        g = self._guess(inp)
+        fresh = s._replace(gh_guess=g.gh_guess, hl41r_guess=g.hl41r_guess,
+                           p5q_guess=g.p5q_guess, hold_speed=True)
+        try:
+            new, out = self._evaluate(s.n_rpm, s.tm_burner_degR, fresh, inp, dt_s, True, True)
+        except OFF_MAP:
+            return s, s.last_out._replace(off_map=True)
+        out = out._replace(off_map=True)
+        return new._replace(last_out=out), out
 
     def _step(self, s: GexxState, inp: EngineInputs, dt_s: float) -> tuple[GexxState, GexxOutputs]:
         p = self.p
@@ -345,15 +364,11 @@ class GexxEngine:
         cm, cce = p.volume.gains(dt_s / max(n_sub, 1), k)
         p5, w5, h7, p7, w7 = exhaust_substeps(cm, cce, n_sub, gas.gamma_of_h(h5), h5, p5, w5, t5,
                                               duct, wfc, w7, h7, p7, a8_in2, pamb, noz, gas)
-        new = GexxState(
-            n_rpm=xnh, ndot_rpm_s=xnhdot, qpc_btu_s=qpc,
-            gh_guess=s.gh_guess - p.turbine_gh_relax * ytff,
-            hl41r_guess=s.hl41r_guess + p.turbine_loss_relax * yl41r,
-            p5q_guess=p5 / (p2 * w2rm), tm_burner_degR=tm,
-            w7_lbm_s=w7, h7_btu_lbm=h7, p7_psia=p7,
-            wf_pph=wf_pph, a8_in2=a8_in2, vsv_deg=vsv_deg, trb_idx=idx,
-            p3q2=p3 / p2, ctrl_elapsed_s=ctrl_elapsed_s,
-        )
+        gh_next = s.gh_guess - p.turbine_gh_relax * ytff
+        cmap = p.compressor
+        if not cmap.gh_min <= gh_next <= cmap.gh_max:        # outside the map's use: hold it
+            gh_next = cmap.gh_min if gh_next < cmap.gh_min else cmap.gh_max
+            off_map = True
         ram = w2 * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
         out = GexxOutputs(
             lever=inp.lever, phase="run", n_rpm=xnh, n_pct=100.0 * xnh / p.design_speed_rpm,
@@ -365,6 +380,15 @@ class GexxEngine:
             ram_drag_lbf=ram, thrust_lbf=fg - ram,
             off_map=off_map or pnrm > p.compressor.pnrm_max_pct
             or p7_now / pamb > (noz.cd_max - noz.cd_intercept) / noz.cd_slope + 1.0,
+        )
+        new = GexxState(
+            n_rpm=xnh, ndot_rpm_s=xnhdot, qpc_btu_s=qpc,
+            gh_guess=gh_next,
+            hl41r_guess=s.hl41r_guess + p.turbine_loss_relax * yl41r,
+            p5q_guess=p5 / (p2 * w2rm), tm_burner_degR=tm,
+            w7_lbm_s=w7, h7_btu_lbm=h7, p7_psia=p7,
+            wf_pph=wf_pph, a8_in2=a8_in2, vsv_deg=vsv_deg, trb_idx=idx,
+            p3q2=p3 / p2, ctrl_elapsed_s=ctrl_elapsed_s, last_out=out,
         )
         return new, out
 
@@ -424,6 +448,7 @@ class GexxEngine:
 
     def _state_of(self, x, t2_degR: float) -> GexxState:
         p = self.p
+        x = [float(v) for v in x]        # Python floats on the hot path, not numpy scalars
         pnrm = x[0] * p.corrected_speed_gain / math.sqrt(t2_degR)
         return GexxState(n_rpm=x[0], ndot_rpm_s=0.0, qpc_btu_s=0.0, gh_guess=x[1],
                          hl41r_guess=x[2], p5q_guess=x[3], tm_burner_degR=x[4], w7_lbm_s=x[5],
@@ -436,8 +461,8 @@ class GexxEngine:
         dt = p.native_dt_s
         s = self._state_of(x, inp.t2_degR)
         try:
-            new, out = self._evaluate(x[0], x[4], s, inp, dt, False, True)
-        except (ValueError, ZeroDivisionError, OverflowError):
+            new, out = self._evaluate(s.n_rpm, s.tm_burner_degR, s, inp, dt, False, True)
+        except OFF_MAP:
             return np.full(len(x), np.inf), None     # off every map: the line search backs off
         pnrm = out.pnrm_pct
         e_n, e_pr = p.control.errors(inp.lever, pnrm, new.n_rpm, new.ndot_rpm_s,
@@ -490,9 +515,9 @@ class GexxEngine:
             if not moved:
                 break
         s = self._state_of(x, inp.t2_degR)
-        new, out = self._evaluate(x[0], x[4], s, inp, p.native_dt_s, False, True)
+        new, out = self._evaluate(s.n_rpm, s.tm_burner_degR, s, inp, p.native_dt_s, False, True)
         s = s._replace(trb_idx=new.trb_idx, ndot_rpm_s=new.ndot_rpm_s, qpc_btu_s=new.qpc_btu_s,
-                    p3q2=new.p3q2, ctrl_elapsed_s=0.0)
+                    p3q2=new.p3q2, ctrl_elapsed_s=0.0, last_out=out)
         return s, out
 
     def _newton(self, x, inp: EngineInputs, fixed: dict[int, float], tol: float):
