@@ -60,7 +60,3 @@ def crvx1_value(xs: tuple[float, ...], ys: tuple[float, ...], x: float, i: int) 
     """Linear value on interval i, in the listing's order of operations."""
     d = xs[i] - xs[i + 1]
     return ys[i] + (x - xs[i]) * (ys[i] - ys[i + 1]) / d
-
-
-def clamp(x: float, lo: float, hi: float) -> float:
-    return lo if x < lo else hi if x > hi else x

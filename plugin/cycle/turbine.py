@@ -61,7 +61,7 @@ class TurbineMap:
     def initial_indices(self, p4q5: float, xn_rpm: float, t41_degR: float,
                         hl_guess: float) -> tuple[int, int, int, int, int]:
         """Bisect every curve at this operating point (the listing's first call, FADCIC true)."""
-        _, hrm, _, xnr, _ = self._work(p4q5, xn_rpm, t41_degR, hl_guess)
+        _, hrm, xnr = self._work(p4q5, xn_rpm, t41_degR, hl_guess)
         xnr = min(max(xnr, self.flow_x[0]), self.flow_x[-1])
         h = min(max(hrm, self.loss_x[0]), self.loss_x[-1])
         i = crvx1_search(self.loss_x, h)
@@ -78,13 +78,13 @@ class TurbineMap:
         if hrm < 0.0:
             hrm = 0.0
         xnr = xn_rpm / t41_degR ** 0.5
-        return h_ideal, hrm, d, xnr, None
+        return h_ideal, hrm, xnr
 
     def evaluate(self, p4q5: float, xn_rpm: float, t41_degR: float, hl_guess: float,
                  idx: tuple[int, int, int, int, int]):
         """Returns (flow parameter, HRM41, recomputed loss, corrected speed, new indices, off_map,
         ideal work H41IR); HRM41 / H41IR is the map's efficiency."""
-        h_ideal, hrm, _, xnr, _ = self._work(p4q5, xn_rpm, t41_degR, hl_guess)
+        h_ideal, hrm, xnr = self._work(p4q5, xn_rpm, t41_degR, hl_guess)
         xnrs = xnr * xnr
         fx, lx = self.flow_x, self.loss_x
         off_map = xnr < fx[0] or xnr > fx[-1] or hrm > lx[-1]

@@ -553,16 +553,6 @@ class TurbofanEngine:
         raise RuntimeError(f"{p.name}: no steady state found at {inp}"
                            + (f" ({last_err})" if last_err else ""))
 
-    def _steady_guess(self, inp: EngineInputs):
-        p = self.p
-        th2 = math.sqrt(inp.t2_degR / T_SL_DEGR)
-        dl2 = inp.p2_psia / P_SL_PSIA
-        n_frac = 0.55 + 0.45 * inp.lever
-        return (list(p.x_design) + [p.n1_design_rpm * th2 * n_frac,
-                                    p.n2_design_rpm * th2 * (0.8 + 0.2 * inp.lever),
-                                    p.wf_design_pph * dl2 * th2 * n_frac ** 3,
-                                    p.hl_hpt_design, p.hl_lpt_design])
-
     def _steady_residuals(self, z, inp, loop):
         p = self.p
         z = [float(v) for v in z]         # Python floats: an off-map trial raises, not warns

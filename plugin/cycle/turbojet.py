@@ -443,9 +443,6 @@ class GexxEngine:
         return new._replace(hold_speed=True, ctrl_elapsed_s=0.0), out
 
 
-    _UNKNOWNS = ("n_rpm", "gh_guess", "hl41r_guess", "p5q_guess", "tm_burner_degR",
-                 "w7_lbm_s", "h7_btu_lbm", "p7_psia", "wf_pph", "a8_in2")
-
     def _state_of(self, x, t2_degR: float) -> GexxState:
         p = self.p
         x = [float(v) for v in x]        # Python floats on the hot path, not numpy scalars
