@@ -199,8 +199,10 @@ def test_update_rate_consistency(fan, reference_slam, dt):
     rows, _ = slam(fan, dt)
     for tc in np.arange(1.0 / 30.0, 24.0 - 1e-9, 1.0 / 30.0):
         i, j = int(round(tc * 120)) - 1, int(round(tc / dt)) - 1
-        assert abs(rows[j, 1] - ref[i, 1]) < 0.01 * RATED_LBF, (dt, tc)
-        assert abs(rows[j, 2] - ref[i, 2]) < 1.0 and abs(rows[j, 3] - ref[i, 3]) < 1.0, (dt, tc)
+        # within 1 % of the reference trajectory's own thrust and speeds at every common time
+        assert abs(rows[j, 1] - ref[i, 1]) < 0.01 * ref[i, 1], (dt, tc)
+        assert abs(rows[j, 2] / ref[i, 2] - 1.0) < 0.01, (dt, tc)
+        assert abs(rows[j, 3] / ref[i, 3] - 1.0) < 0.01, (dt, tc)
 
 
 def part60_times(t, y, t0):

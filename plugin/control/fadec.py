@@ -23,6 +23,7 @@ LOOPS = ("n1", "n2min", "n1max", "n2max", "egt", "decel", "wfmin", "accel", "wfm
 
 @dataclass(frozen=True, slots=True)
 class TurbofanControl:
+    sample_period_s: float = num(1e-4, 0.1)
     n1c_idle_pct: float = num(0, 100)
     n1c_max_pct: float = num(50, 130)
     n2_min_pct: float = num(0, 100)

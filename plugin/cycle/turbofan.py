@@ -125,6 +125,7 @@ class TurbofanState(NamedTuple):
     p3_psia: float              # last evaluation's measurements the control reads
     egt_degR: float
     last_out: object = None     # outputs of the last evaluation: held if a step fails
+    ctrl_elapsed_s: float = 0.0 # time since the EEC last ran
 
 
 class TurbofanOutputs(NamedTuple):
@@ -414,8 +415,13 @@ class TurbofanEngine:
         n1 = s.n1_rpm + s.n1dot_rpm_s * dt_s
         n2 = s.n2_rpm + s.n2dot_rpm_s * dt_s
         tm = s.tm_burner_degR + s.qpc_btu_s * dt_s / p.soak_metal_capacity_btu_degR
-        wf, ru = p.control.step(inp, dt_s, n1, n2, s.n1dot_rpm_s, s.n2dot_rpm_s, s.p3_psia,
-                                s.egt_degR, s.ctrl_ru, p.n1_design_rpm, p.n2_design_rpm)
+        elapsed = s.ctrl_elapsed_s + dt_s
+        wf, ru = s.wf_pph, s.ctrl_ru
+        if elapsed >= p.control.sample_period_s - 1e-9:      # the EEC runs on its own frame
+            wf, ru = p.control.step(inp, elapsed, n1, n2, s.n1dot_rpm_s, s.n2dot_rpm_s,
+                                    s.p3_psia, s.egt_degR, s.ctrl_ru, p.n1_design_rpm,
+                                    p.n2_design_rpm)
+            elapsed = 0.0
         x, jac, jinv = s.x, s.jac, s.jinv
         b = p.broyden_damping
         prev = None
@@ -455,7 +461,7 @@ class TurbofanEngine:
         out = ev.out._replace(passes=p.balance_passes + (N_BAL + 1 if refreshed else 0))
         new = TurbofanState(n1, n2, ev.n1dot, ev.n2dot, tm, ev.qpc, ev.hl_hpt, ev.hl_lpt,
                             ev.idx_hpt, ev.idx_lpt, x, jac, jinv, wf, ru,
-                            out.p3_psia, out.t45_degR, out)
+                            out.p3_psia, out.t45_degR, out, elapsed)
         return new, out
 
     # largest change of each balance independent in one Newton step
