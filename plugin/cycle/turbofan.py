@@ -46,6 +46,7 @@ def _inverse(jac: np.ndarray) -> np.ndarray:
 @dataclass(frozen=True, slots=True)
 class TurbofanParams:
     name: str
+    lever_default: float
     native_dt_s: float
     max_step_s: float
     gas: GasModel
@@ -100,6 +101,8 @@ class TurbofanParams:
     balance_passes: int
     broyden_damping: float
     refresh_residual: float
+    step_limits: tuple[float, ...]          # largest change of each independent in one step
+    independent_floors: tuple[float, float]  # smallest bypass ratio, turbine pressure ratio
     input_ranges: tuple[float, float, float, float, float, float]   # P2, T2, Pamb min/max
     design_summary: tuple[tuple[str, float], ...] = ()
 
@@ -209,8 +212,11 @@ class TurbofanEngine:
         self.p = params
 
     # ----------------------------------------------------------------- lever
-    lever_range = (0.0, 1.0)
-    lever_default = 1.0
+    lever_range = (0.0, 1.0)                # the native lever is the throttle, 0..1
+
+    @property
+    def lever_default(self) -> float:
+        return self.p.lever_default
 
     def lever_from_throttle(self, throttle_norm: float) -> float:
         return throttle_norm
@@ -464,17 +470,15 @@ class TurbofanEngine:
                             out.p3_psia, out.t45_degR, out, elapsed)
         return new, out
 
-    # largest change of each balance independent in one Newton step
-    _STEP_LIMITS = (0.25, 0.5, 0.25, 0.25, 0.3, 0.3)
-
     def _limited(self, x, dx):
         """x - dx with the step scaled so that no independent moves more than its limit."""
         scale = 1.0
-        for d, lim in zip(dx, self._STEP_LIMITS):
+        for d, lim in zip(dx, self.p.step_limits):
             if abs(d) * scale > lim:
                 scale = lim / abs(d)
         gh_f, bpr, gh_b, gh_c, pr_h, pr_l = (v - scale * d for v, d in zip(x, dx))
-        return (gh_f, max(bpr, 0.2), gh_b, gh_c, max(pr_h, 1.02), max(pr_l, 1.02))
+        lo = self.p.independent_floors
+        return (gh_f, max(bpr, lo[0]), gh_b, gh_c, max(pr_h, lo[1]), max(pr_l, lo[1]))
 
     def _evaluate_safe(self, x, n1, n2, wf, tm, s, inp):
         try:

@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..config import ConfigError, Section, load, num, open_section
+from ..config import ConfigError, Section, load, num, nums, open_section
 from ..control.fadec import TurbofanControl
 from ..units import BTU_S_PER_HP, P_SL_PSIA, T_SL_DEGR, degC_to_degR
 from .compressor import CompressorMap
@@ -103,10 +103,14 @@ class Balance:
     passes: float = num(1, 3)            # an integer, checked by the loader
     broyden_damping: float = num(0, 1)
     jacobian_refresh_residual: float = num(1e-8, 1)
+    step_limits: tuple[float, ...] = nums(6, lo=1e-3, hi=10)
+    min_bpr: float = num(0.01, 10)
+    min_turbine_pr: float = num(1.0001, 2)
 
 
 @dataclass(frozen=True, slots=True)
 class InputRangesTF:
+    lever_default: float = num(0, 1)
     p2_min_psia: float = num(0.1, 100)
     p2_max_psia: float = num(0.1, 100)
     t2_min_degR: float = num(100, 1000)
@@ -288,7 +292,9 @@ def load_turbofan(folder: Path, top: Section) -> TurbofanEngine:
         hl_hpt_design=hl_h, hl_lpt_design=hl_l, idx_hpt_design=idx_h, idx_lpt_design=idx_l,
         wf_design_pph=c["wf"] * 3600.0, balance_passes=int(bal.passes),
         broyden_damping=bal.broyden_damping,
-        refresh_residual=bal.jacobian_refresh_residual, input_ranges=(
+        refresh_residual=bal.jacobian_refresh_residual, step_limits=bal.step_limits,
+        independent_floors=(bal.min_bpr, bal.min_turbine_pr), lever_default=rng.lever_default,
+        input_ranges=(
             rng.p2_min_psia, rng.p2_max_psia, rng.t2_min_degR, rng.t2_max_degR, rng.pamb_min_psia,
             rng.pamb_max_psia), design_summary=summary)
     return TurbofanEngine(params)
