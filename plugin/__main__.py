@@ -1,11 +1,11 @@
-"""Command line: python -m plugin {engine, bench} ..."""
+"""Command line: python -m plugin {engine, bench, fly} ..."""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from . import bench, engine_cli
+from . import bench, engine_cli, fly
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -14,6 +14,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     engine_cli.add_parser(sub)
     bench.add_parser(sub)
+    fly.add_parser(sub)
     return ap
 
 

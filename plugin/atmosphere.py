@@ -55,6 +55,15 @@ def ram_recovery_mil_e_5008b(mach: float) -> float:
     return 1.0 if mach <= 1.0 else 1.0 - 0.075 * (mach - 1.0) ** 1.35
 
 
+def engine_face(pamb_psia: float, tamb_degR: float, mach: float,
+                inlet_recovery: float = 1.0) -> tuple[float, float]:
+    """Engine-face total pressure (psia) and temperature (degR) from ambient and Mach."""
+    f = 1.0 + 0.5 * (GAMMA_AIR - 1.0) * mach * mach
+    p2 = pamb_psia * f ** (GAMMA_AIR / (GAMMA_AIR - 1.0)) * ram_recovery_mil_e_5008b(mach) \
+        * inlet_recovery
+    return p2, tamb_degR * f
+
+
 def flight_condition(alt_ft: float, mach: float, disa_degR: float = 0.0,
                      inlet_recovery: float = 1.0) -> FlightCondition:
     """Ambient and engine-face (station 2) conditions for altitude, Mach and ISA deviation."""
@@ -63,9 +72,6 @@ def flight_condition(alt_ft: float, mach: float, disa_degR: float = 0.0,
     pamb, tamb = isa(alt_ft, disa_degR)
     if tamb <= 0.0:
         raise ValueError(f"ISA deviation {disa_degR:g} degR gives a non-positive temperature")
-    f = 1.0 + 0.5 * (GAMMA_AIR - 1.0) * mach * mach
-    t2 = tamb * f
-    p2 = pamb * f ** (GAMMA_AIR / (GAMMA_AIR - 1.0)) * ram_recovery_mil_e_5008b(mach) \
-        * inlet_recovery
+    p2, t2 = engine_face(pamb, tamb, mach, inlet_recovery)
     v0 = mach * math.sqrt(GAMMA_AIR * G_LBM_FT_PER_LBF_S2 * R_AIR_FT_LBF_PER_LBM_DEGR * tamb)
     return FlightCondition(alt_ft, mach, disa_degR, pamb, tamb, p2, t2, v0)

@@ -1,0 +1,117 @@
+"""JSBSim property bridge: the only module that knows property names (docs/ICD.md lists them).
+
+Every property is created (or looked up) once, when the bridge is built, before the runscript is
+loaded, so that script <set> and <condition> elements can use them; the frame then reads and writes
+through the cached property nodes, never through property strings.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+# Per engine i. (name pattern, direction, unit, range, meaning) -- the ICD's table, as data.
+ENGINE_COMMANDS = (
+    ("fcs/throttle-cmd-norm[{i}]", "in", "-", "0..1", "throttle lever"),
+    ("propulsion/engine[{i}]/cutoff-cmd", "in", "-", "0/1", "fuel lever: 1 = fuel off"),
+    ("propulsion/engine[{i}]/starter-cmd", "in", "-", "0/1", "starter switch"),
+    ("propulsion/engine[{i}]/ignition-cmd", "in", "-", "0/1", "ignition switch"),
+    ("propulsion/engine[{i}]/set-running", "in", "-", "0/1",
+     "1 before or at the first frame: the engine starts running, balanced at its throttle"),
+)
+ENGINE_OUTPUTS = (
+    ("propulsion/engine[{i}]/n1", "out", "%", "0..130", "fan (low-pressure) spool speed"),
+    ("propulsion/engine[{i}]/n2", "out", "%", "0..130", "core (high-pressure) spool speed"),
+    ("propulsion/engine[{i}]/thrust-lbs", "out", "lbf", "-20000..80000",
+     "net thrust along the thrust axis"),
+    ("propulsion/engine[{i}]/fuel-flow-rate-pps", "out", "lbm/s", "0..10", "fuel flow"),
+    ("propulsion/engine[{i}]/fuel-flow-pph", "out", "lbm/h", "0..30000", "fuel flow"),
+    ("propulsion/engine[{i}]/egt-degC", "out", "degC", "-60..1200", "exhaust gas temperature"),
+    ("propulsion/engine[{i}]/running", "out", "-", "0/1", "engine running (burning)"),
+    ("propulsion/engine[{i}]/phase", "out", "-", "0..9", "regime code (see the table below)"),
+    ("propulsion/engine[{i}]/model", "out", "-", "0/1", "engine model: 0 aerothermo, 1 TF"),
+)
+FORCE = ("external_reactions/engine{i}/magnitude", "out", "lbf", "-20000..80000",
+         "force applied by JSBSim at the engine location along its thrust axis")
+FLIGHT_INPUTS = (
+    ("atmosphere/P-psf", "in", "lbf/ft2", "-", "ambient static pressure"),
+    ("atmosphere/T-R", "in", "degR", "-", "ambient static temperature"),
+    ("velocities/mach", "in", "-", "0..3", "flight Mach number"),
+    ("velocities/vt-fps", "in", "ft/s", "-", "true airspeed (ram drag)"),
+)
+TANK = ("propulsion/tank[{j}]/contents-lbs", "in/out", "lbm", "0..capacity",
+        "feed-tank contents: each frame's burn is drawn from it")
+AIRCRAFT_OUTPUTS = ("velocities/vg-fps", "velocities/vc-kts", "position/h-sl-ft",
+                    "attitude/psi-deg", "velocities/r-rad_sec", "inertia/weight-lbs")
+PHASES = {"run": 4}       # regime codes; the sub-idle regimes add their own
+
+
+@dataclass
+class EngineNodes:
+    throttle: object
+    cutoff: object
+    starter: object
+    ignition: object
+    set_running: object
+    outputs: tuple
+    force: object
+    tank: object
+
+
+class Bridge:
+    def __init__(self, fdm, feed_tanks: list[int]) -> None:
+        pm = fdm.get_property_manager()
+
+        def node(name: str):
+            return pm.get_node(name, True)
+
+        self.engines = []
+        for i, tank in enumerate(feed_tanks):
+            cmds = [node(p.format(i=i)) for p, *_ in ENGINE_COMMANDS]
+            self.engines.append(EngineNodes(*cmds, tuple(node(p.format(i=i))
+                                                        for p, *_ in ENGINE_OUTPUTS),
+                                            node(FORCE[0].format(i=i)),
+                                            node(TANK[0].format(j=tank))))
+        self.flight = tuple(node(p) for p, *_ in FLIGHT_INPUTS)
+        self.aircraft = tuple(node(p) for p in AIRCRAFT_OUTPUTS)
+        self._pm = pm
+        self.tanks: tuple = ()
+
+    def find_tanks(self) -> None:
+        """The aircraft's tanks (after the model is loaded)."""
+        names = [TANK[0].format(j=j) for j in range(64)]
+        self.tanks = tuple(self._pm.get_node(n, False) for n in names if self._pm.hasNode(n))
+
+    def fuel_total_lbs(self) -> float:
+        return sum(n.get_double_value() for n in self.tanks)
+
+    def flight_condition(self) -> tuple[float, float, float, float]:
+        """Ambient pressure (psia), temperature (degR), Mach, true airspeed (ft/s)."""
+        p, t, m, v = (n.get_double_value() for n in self.flight)
+        return p / 144.0, t, m, v
+
+    def commands(self, i: int) -> tuple[float, bool, bool, bool, bool]:
+        e = self.engines[i]
+        return (e.throttle.get_double_value(), e.cutoff.get_double_value() >= 0.5,
+                e.starter.get_double_value() >= 0.5, e.ignition.get_double_value() >= 0.5,
+                e.set_running.get_double_value() >= 0.5)
+
+    def write(self, i: int, out, model_code: int) -> None:
+        e = self.engines[i]
+        wf_pph = out.fuel_flow_pph
+        vals = (out.n1_pct, out.n2_pct, out.thrust_lbf, wf_pph / 3600.0, wf_pph,
+                out.egt_degR / 1.8 - 273.15, 1.0, float(PHASES.get(out.phase, 0)),
+                float(model_code))
+        for n, v in zip(e.outputs, vals):
+            n.set_double_value(v)
+        e.force.set_double_value(out.thrust_lbf)
+
+    def burn(self, i: int, lbm: float) -> float:
+        """Draw lbm from the engine's feed tank; returns what the tank had to give."""
+        n = self.engines[i].tank
+        have = n.get_double_value()
+        take = min(have, lbm)
+        n.set_double_value(have - take)
+        return take
+
+    def aircraft_state(self) -> tuple[float, ...]:
+        return tuple(n.get_double_value() for n in self.aircraft)

@@ -1,0 +1,162 @@
+"""`python -m plugin fly SCRIPT`: fly a JSBSim runscript with the plug-in's engines.
+
+A first version: engines that start running (set-running = 1 by the first frame), the
+aerothermo models, a CSV of every ICD output. Start, trim, transfer-function models, the
+autopilot and recordings come with their issues.
+"""
+
+from __future__ import annotations
+
+import csv
+import sys
+import time
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+from .atmosphere import engine_face
+from .bridge import AIRCRAFT_OUTPUTS, ENGINE_OUTPUTS, Bridge
+from .config import ConfigError, open_section
+from .engines import REPO_ROOT, load_engine
+from .engine_cli import UsageError, fmt
+from .interfaces import EngineInputs
+
+AIRCRAFT_DIR = REPO_ROOT / "aircraft"
+
+
+def add_parser(sub) -> None:
+    ap = sub.add_parser("fly", help="fly a JSBSim runscript with the plug-in's engines")
+    ap.add_argument("script", metavar="SCRIPT", help="a JSBSim runscript (any path)")
+    ap.add_argument("--model", choices=("auto", "aerothermo", "tf"), default="aerothermo")
+    ap.add_argument("--csv", metavar="PATH|-", help="write every ICD output as CSV")
+    ap.add_argument("--every", type=int, default=1, help="write every Nth frame")
+    ap.add_argument("--quiet", action="store_true")
+    ap.set_defaults(func=main)
+
+
+@dataclass(frozen=True)
+class Installation:
+    aircraft: str
+    engine_types: tuple[str, ...]
+    feed_tanks: tuple[int, ...]
+
+
+def load_installation(aircraft: str) -> Installation:
+    path = AIRCRAFT_DIR / aircraft / "installation.toml"
+    if not path.is_file():
+        have = sorted(d.name for d in AIRCRAFT_DIR.iterdir() if (d / "installation.toml").is_file())
+        raise UsageError(f"aircraft '{aircraft}' is not one of the plug-in's aircraft "
+                         f"({', '.join(have)}): no {path}")
+    top = open_section(path)
+    engines = top.data.get("engine")
+    if not isinstance(engines, list) or not engines:
+        raise top.fail("engine", "expected one [[engine]] table per engine position")
+    types, tanks = [], []
+    from .config import Section
+    for k, e in enumerate(engines):
+        sec = Section(path, e, f"engine[{k}].")
+        types.append(sec.take_str("type"))
+        tanks.append(int(sec.take_float("feed_tank", 0, 100)))
+        sec.finish()
+    top._used.add("engine")
+    top.finish()
+    return Installation(aircraft, tuple(types), tuple(tanks))
+
+
+def script_aircraft(script: Path) -> str:
+    try:
+        use = ET.parse(script).getroot().find("use")
+    except (ET.ParseError, OSError) as exc:
+        raise UsageError(f"{script}: not a readable JSBSim runscript ({exc})") from None
+    if use is None or not use.get("aircraft"):
+        raise UsageError(f"{script}: no <use aircraft=...> element")
+    return use.get("aircraft")
+
+
+def main(args) -> int:
+    try:
+        return run(args)
+    except (UsageError, ConfigError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+def run(args) -> int:
+    import os
+    os.environ.setdefault("JSBSIM_DEBUG", "0")    # no banner on stdout (the CSV may go there)
+    import jsbsim
+    if args.model != "aerothermo":
+        raise UsageError(f"--model {args.model}: transfer-function models are not available yet")
+    script = Path(args.script).resolve()
+    if not script.is_file():
+        raise UsageError(f"{args.script}: no such runscript")
+    inst = load_installation(script_aircraft(script))
+    models = {t: load_engine(t) for t in set(inst.engine_types)}
+    engines = [models[t] for t in inst.engine_types]
+    fdm = jsbsim.FGFDMExec(str(REPO_ROOT), None)
+    fdm.set_debug_level(0)
+    bridge = Bridge(fdm, list(inst.feed_tanks))
+    if not fdm.load_script(str(script)):
+        raise UsageError(f"{script}: JSBSim could not load it")
+    fdm.run_ic()
+    bridge.find_tanks()
+    dt = fdm.get_delta_t()
+    n = len(engines)
+    fdm.run()                                  # the script's events at t = 0 are applied here
+    states, outs = [None] * n, [None] * n
+    for i, m in enumerate(engines):
+        thr, cutoff, starter, ign, set_running = bridge.commands(i)
+        if not set_running:
+            raise UsageError(f"engine {i}: set-running is 0; engines that start from rest need the "
+                             "sub-idle regimes, not available yet")
+        states[i], outs[i] = m.initial_state(_inputs(m, bridge, thr))
+        bridge.write(i, outs[i], 0)
+    writer = sink = None
+    if args.csv:
+        try:
+            sink = sys.stdout if args.csv == "-" else open(args.csv, "w", newline="")
+        except OSError as exc:
+            raise UsageError(f"--csv {args.csv}: cannot write: {exc.strerror}") from None
+        writer = csv.writer(sink, lineterminator="\n")
+        writer.writerow(["time_s"] + [p.format(i=i) for i in range(n) for p, *_ in ENGINE_OUTPUTS]
+                        + list(AIRCRAFT_OUTPUTS) + ["fuel_total_lbs"])
+    burned = [0.0] * n
+    costs = []
+    frame = 0
+    while True:
+        t0 = time.perf_counter()
+        for i, m in enumerate(engines):
+            thr = bridge.commands(i)[0]
+            states[i], outs[i] = m.step(states[i], _inputs(m, bridge, thr), dt)
+            bridge.write(i, outs[i], 0)
+            burned[i] += bridge.burn(i, outs[i].fuel_flow_pph / 3600.0 * dt)
+        costs.append(time.perf_counter() - t0)
+        frame += 1
+        if writer is not None and frame % args.every == 0:
+            row = [fdm.get_sim_time()]
+            for i in range(n):
+                row += [node.get_double_value() for node in bridge.engines[i].outputs]
+            writer.writerow([fmt(v) for v in row + list(bridge.aircraft_state())
+                             + [bridge.fuel_total_lbs()]])
+        if not fdm.run():
+            break
+    if sink is not None and sink is not sys.stdout:
+        sink.close()
+    if not args.quiet:
+        report = sys.stderr if args.csv == "-" else sys.stdout
+        costs.sort()
+        print(f"{script.name}: {fdm.get_sim_time():.1f} s flown, {frame} frames; engine work "
+              f"median {1e6 * costs[len(costs) // 2]:.0f} us, 99th percentile "
+              f"{1e6 * costs[int(0.99 * (len(costs) - 1))]:.0f} us per frame", file=report)
+        for i, o in enumerate(outs):
+            print(f"  engine {i}: {o.phase} N1 {o.n1_pct:.1f} % N2 {o.n2_pct:.1f} % EGT "
+                  f"{o.egt_degR / 1.8 - 273.15:.0f} C, fuel used {burned[i]:.0f} lb", file=report)
+    return 0
+
+
+def _inputs(model, bridge: Bridge, throttle: float) -> EngineInputs:
+    pamb, tamb, mach, v = bridge.flight_condition()
+    p2, t2 = engine_face(pamb, tamb, mach, model.p.inlet_recovery)
+    lever = model.lever_from_throttle(min(max(throttle, 0.0), 1.0))
+    inp, _ = model.clamp_inputs(EngineInputs(lever, p2, t2, pamb, v))
+    return inp

@@ -1,0 +1,70 @@
+"""`python -m plugin fly`: four cf6-class engines in a real JSBSim B747P."""
+
+from __future__ import annotations
+
+import re
+
+import jsbsim
+import pytest
+
+from conftest import ROOT, csv_rows, run_cli
+from plugin import bridge
+
+
+@pytest.fixture(scope="module")
+def takeoff_roll():
+    proc = run_cli("fly", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--csv", "-")
+    return csv_rows(proc.stdout), proc.stderr
+
+
+def stock_b747_vg_at(t_s: float) -> float:
+    fdm = jsbsim.FGFDMExec(None, None)
+    fdm.set_debug_level(0)
+    assert fdm.load_model("B747") and fdm.load_ic("reset00", True) and fdm.run_ic()
+    fdm["propulsion/set-running"] = -1
+    for i in range(4):
+        fdm[f"fcs/throttle-cmd-norm[{i}]"] = 1.0
+    while fdm.get_sim_time() < t_s - 1e-9:
+        fdm.run()
+    return fdm["velocities/vg-fps"]
+
+
+def test_take_off_roll_against_the_stock_b747(takeoff_roll):
+    rows, report = takeoff_roll
+    last = rows[-1]
+    assert float(last["time_s"]) == pytest.approx(30.0, abs=0.01)
+    assert float(last["velocities/vg-fps"]) == pytest.approx(stock_b747_vg_at(30.0), rel=0.15)
+    assert abs(float(last["velocities/r-rad_sec"])) < 1e-3      # symmetric thrust: no yaw
+    for i in range(4):
+        assert float(last[f"propulsion/engine[{i}]/n1"]) > 99.0
+        assert float(last[f"propulsion/engine[{i}]/running"]) == 1.0
+    assert "engine work median" in report
+
+
+def test_fuel_drawn_equals_the_integral_of_fuel_flow(takeoff_roll):
+    rows, _ = takeoff_roll
+    dt = float(rows[1]["time_s"]) - float(rows[0]["time_s"])
+    flow = sum(float(r[f"propulsion/engine[{i}]/fuel-flow-rate-pps"]) for r in rows[1:]
+               for i in range(4)) * dt
+    drawn = float(rows[0]["fuel_total_lbs"]) - float(rows[-1]["fuel_total_lbs"])
+    assert drawn == pytest.approx(flow, rel=0.005)
+    lost = float(rows[0]["inertia/weight-lbs"]) - float(rows[-1]["inertia/weight-lbs"])
+    assert lost == pytest.approx(drawn, rel=1e-4)          # the mass follows (CSV precision)
+
+
+def test_unknown_aircraft_is_refused(tmp_path):
+    script = tmp_path / "s.xml"
+    script.write_text('<runscript name="x"><use aircraft="C172" initialize="reset00"/>'
+                      '<run start="0" end="1" dt="0.01"/></runscript>')
+    proc = run_cli("fly", str(script), check=False)
+    assert proc.returncode == 2 and "is not one of the plug-in's aircraft" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_icd_and_bridge_agree():
+    text = (ROOT / "docs" / "ICD.md").read_text()
+    rows = re.findall(r"^\| `([^`]+)` \| ([^|]+) \| ([^|]+) \| ([^|]+) \| ([^|]+) \|$", text, re.M)
+    documented = {r[0]: tuple(c.strip() for c in r[1:]) for r in rows}
+    tables = bridge.ENGINE_COMMANDS + bridge.ENGINE_OUTPUTS + (bridge.FORCE,) \
+        + bridge.FLIGHT_INPUTS + (bridge.TANK,)
+    assert documented == {t[0]: tuple(t[1:]) for t in tables}
