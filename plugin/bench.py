@@ -1,21 +1,28 @@
-"""`python -m plugin bench`: speed of the engine models on this host (medians of repeats)."""
+"""`python -m plugin bench`: costs on this host, medians of repeats measured in one run.
+
+Stock JSBSim B747 step (its four built-in engines); a B747P frame with four plug-in engines
+(JSBSim step, bridge and engines together); each engine model alone through slams.
+"""
 
 from __future__ import annotations
 
+import json
+import os
 import platform
 import statistics
 import time
+from dataclasses import replace
 
 
 def add_parser(sub) -> None:
-    ap = sub.add_parser("bench", help="measure model step costs on this machine")
-    ap.add_argument("--repeats", type=int, default=7, help="timed repeats (default 7)")
-    ap.add_argument("--steps", type=int, default=2000, help="steps per repeat (default 2000)")
+    ap = sub.add_parser("bench", help="measure step and frame costs on this machine")
+    ap.add_argument("--repeats", type=int, default=5, help="timed repeats (default 5, at least 3)")
+    ap.add_argument("--steps", type=int, default=2400, help="steps per repeat (default 2400)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.set_defaults(func=main)
 
 
 def machine() -> str:
-    import os
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as fh:
@@ -29,73 +36,139 @@ def machine() -> str:
             f"Python {platform.python_version()}")
 
 
-def time_engine_steps(model, state, inp, dt: float, steps: int, repeats: int) -> list[float]:
-    """Microseconds per step, one figure per repeat (transient: lever slams every 100 steps)."""
-    from dataclasses import replace
-    lo, hi = model.lever_range
-    inputs = (replace(inp, lever=hi), replace(inp, lever=lo))
+def _median_us(fn, steps: int, repeats: int) -> list[float]:
     out = []
     for _ in range(repeats):
-        s = state
         t0 = time.perf_counter()
-        for k in range(steps):
-            s, _ = model.step(s, inputs[(k // 100) % 2], dt)
+        fn(steps)
         out.append(1e6 * (time.perf_counter() - t0) / steps)
     return out
 
 
-def main(args) -> int:
-    from .engines import load_engine
-    from .interfaces import EngineInputs
-    print(f"machine: {machine()}")
-    model = load_engine("gexx")
-    inp = EngineInputs(lever=100.0, p2_psia=14.696, t2_degR=518.67, pamb_psia=14.696)
-    state, _ = model.initial_state(inp)
-    dt = model.p.native_dt_s
-    time_engine_steps(model, state, inp, dt, 200, 1)   # warm-up
-    us = time_engine_steps(model, state, inp, dt, args.steps, args.repeats)
-    print(f"gexx aerothermo step (dt {dt} s, slams 100<->70 every 2 s): "
-          f"median {statistics.median(us):.1f} us/step over {args.repeats} x {args.steps} steps "
-          f"(min {min(us):.1f}, max {max(us):.1f})")
-    t0 = time.perf_counter()
-    model.initial_state(inp)
-    print(f"gexx steady-state initialization: {1e3 * (time.perf_counter() - t0):.1f} ms")
-    bench_turbofan(args)
-    return 0
-
-
-def bench_turbofan(args) -> None:
-    """cf6-class: step cost through idle/take-off slams, balance passes and residuals."""
+def engine_alone(name: str, steps: int, repeats: int) -> tuple[list[float], dict]:
+    """µs per step of one engine through lever slams (every 10 s of simulated time)."""
     import numpy as np
-    from dataclasses import replace
     from .engines import load_engine
     from .interfaces import EngineInputs
-    model = load_engine("cf6-class")
-    dt = model.p.native_dt_s
-    inp = EngineInputs(0.0, 14.696 * model.p.inlet_recovery, 518.67, 14.696)
+    m = load_engine(name)
+    dt = m.p.native_dt_s
+    lo, hi = m.lever_range
+    inp = EngineInputs(lo, 14.696 * m.p.inlet_recovery, 518.67, 14.696)
     t0 = time.perf_counter()
-    state, _ = model.initial_state(inp)
+    s0, _ = m.initial_state(inp)
     t_init = time.perf_counter() - t0
-    levers = (replace(inp, lever=1.0), replace(inp, lever=0.0))
-    period = int(round(10.0 / dt))          # slam every 10 s: the run sees accelerations,
-    steps = max(args.steps, 2 * period)     # decelerations and steady running
-    times, passes, resid = [], [], []
-    for _ in range(args.repeats):
-        s = state
-        t0 = time.perf_counter()
-        for k in range(steps):
-            s, o = model.step(s, levers[(k // period) % 2], dt)
-            passes.append(o.passes)
-            resid.append(o.residual_max)
-        times.append(1e6 * (time.perf_counter() - t0) / steps)
-    r = np.array(resid)
-    pa = np.array(passes)
-    print(f"cf6-class aerothermo step (dt {dt:.5f} s, slams idle<->take-off every 10 s): "
-          f"median {statistics.median(times):.1f} us/step over {args.repeats} x {steps} steps "
-          f"(min {min(times):.1f}, max {max(times):.1f})")
-    print(f"  balance: {model.p.balance_passes} passes per step, Jacobian recomputed in "
-          f"{100.0 * np.mean(pa > model.p.balance_passes):.2f} % of steps "
-          f"(mean {pa.mean():.2f} cycle evaluations per step)")
-    print(f"  continuity residual (max of the six, relative): median {np.median(r):.1e}, "
-          f"99th percentile {np.percentile(r, 99):.1e}, max {r.max():.1e}")
-    print(f"  steady-state initialization (idle, sea level): {1e3 * t_init:.0f} ms")
+    levers = (replace(inp, lever=hi), replace(inp, lever=lo))
+    period = max(1, int(round(10.0 / dt)))
+    stats = {"passes": [], "residual": []}
+
+    def run(n):
+        s = s0
+        for k in range(n):
+            s, o = m.step(s, levers[(k // period) % 2], dt)
+            if hasattr(o, "residual_max"):
+                stats["passes"].append(o.passes)
+                stats["residual"].append(o.residual_max)
+
+    run(200)
+    stats = {"passes": [], "residual": []}
+    us = _median_us(run, max(steps, 2 * period), repeats)
+    info = {"dt_s": dt, "init_ms": 1e3 * t_init}
+    if stats["passes"]:
+        pa, r = np.array(stats["passes"]), np.array(stats["residual"])
+        info.update(passes=int(m.p.balance_passes), refresh_pct=100.0 * float(np.mean(
+            pa > m.p.balance_passes)), evaluations_per_step=float(pa.mean()),
+                    residual_median=float(np.median(r)), residual_p99=float(np.percentile(r, 99)),
+                    residual_max=float(r.max()))
+    return us, info
+
+
+def stock_b747_step(steps: int, repeats: int) -> list[float]:
+    os.environ.setdefault("JSBSIM_DEBUG", "0")
+    import jsbsim
+    fdm = jsbsim.FGFDMExec(None, None)
+    fdm.set_debug_level(0)
+    fdm.load_model("B747")
+    fdm.load_ic("reset00", True)
+    fdm.run_ic()
+    fdm["propulsion/set-running"] = -1
+    for i in range(4):
+        fdm[f"fcs/throttle-cmd-norm[{i}]"] = 1.0
+
+    def run(n):
+        for _ in range(n):
+            fdm.run()
+    run(100)
+    return _median_us(run, steps, repeats)
+
+
+def plugin_frame(steps: int, repeats: int) -> list[float]:
+    """A B747P frame on the runway at take-off throttle: JSBSim step, bridge, four engines."""
+    os.environ.setdefault("JSBSIM_DEBUG", "0")
+    import jsbsim
+    from .atmosphere import engine_face
+    from .bridge import Bridge
+    from .engines import REPO_ROOT, load_engine
+    from .fly import load_installation
+    from .interfaces import EngineInputs
+    inst = load_installation("B747P")
+    models = [load_engine(t) for t in inst.engine_types]
+    fdm = jsbsim.FGFDMExec(str(REPO_ROOT), None)
+    fdm.set_debug_level(0)
+    bridge = Bridge(fdm, list(inst.feed_tanks))
+    fdm.load_model("B747P")
+    fdm.load_ic("reset00", True)
+    fdm.run_ic()
+    bridge.find_tanks()
+    dt = fdm.get_delta_t()
+
+    def inputs(m):
+        pamb, tamb, mach, v = bridge.flight_condition()
+        p2, t2 = engine_face(pamb, tamb, mach, m.p.inlet_recovery)
+        return EngineInputs(1.0, p2, t2, pamb, v)
+
+    states = [m.initial_state(inputs(m))[0] for m in models]
+
+    def run(n):
+        for _ in range(n):
+            for i, m in enumerate(models):
+                bridge.commands(i)
+                states[i], o = m.step(states[i], inputs(m), dt)
+                bridge.write(i, o, 0)
+                bridge.burn(i, o.fuel_flow_pph / 3600.0 * dt)
+            fdm.run()
+    run(50)
+    return _median_us(run, max(200, steps // 4), repeats)
+
+
+def main(args) -> int:
+    repeats = max(3, args.repeats)
+    stock = statistics.median(stock_b747_step(args.steps * 4, repeats))
+    frame = statistics.median(plugin_frame(args.steps, repeats))
+    engines = {}
+    infos = {}
+    for name in ("gexx", "cf6-class"):
+        us, info = engine_alone(name, args.steps, repeats)
+        engines[f"{name}/aerothermo"] = statistics.median(us)
+        infos[name] = info
+    result = {"machine": machine(), "repeats": repeats, "jsbsim_b747_step_us": stock,
+              "frame_us": {"aerothermo": frame, "tf": None},
+              "engine_step_us": engines, "engine_details": infos}
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f"machine: {result['machine']} (medians of {repeats} repeats, one run)")
+    print(f"  stock JSBSim B747 step (four built-in engines): {stock:8.1f} us   1.0 x")
+    print(f"  B747P frame, four cf6-class aerothermo engines: {frame:8.1f} us "
+          f"{frame / stock:6.1f} x")
+    print("  B747P frame, four TF engines:                    (transfer-function models not "
+          "available yet)")
+    for k, v in engines.items():
+        print(f"  {k} engine step alone:{'':>{21 - len(k)}} {v:8.1f} us {v / stock:6.1f} x")
+    d = infos["cf6-class"]
+    print(f"  cf6-class balance: {d['passes']} passes per step, Jacobian recomputed in "
+          f"{d['refresh_pct']:.2f} % of steps ({d['evaluations_per_step']:.2f} evaluations per "
+          f"step); continuity residual median {d['residual_median']:.1e}, 99th percentile "
+          f"{d['residual_p99']:.1e}, max {d['residual_max']:.1e}")
+    print(f"  steady-state initialization: gexx {infos['gexx']['init_ms']:.1f} ms, cf6-class "
+          f"{d['init_ms']:.0f} ms")
+    return 0

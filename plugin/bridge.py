@@ -43,6 +43,23 @@ TANK = ("propulsion/tank[{j}]/contents-lbs", "in/out", "lbm", "0..capacity",
 AIRCRAFT_OUTPUTS = ("velocities/vg-fps", "velocities/vc-kts", "position/h-sl-ft",
                     "attitude/psi-deg", "velocities/r-rad_sec", "inertia/weight-lbs")
 PHASES = {"run": 4}       # regime codes; the sub-idle regimes add their own
+PLUGIN_PREFIXES = ("propulsion/engine[", "external_reactions/engine", "fcs/throttle-cmd-norm[")
+
+
+def icd_names(n_engines: int, n_tanks: int = 64) -> set[str]:
+    """Every property name of the ICD for this many engines."""
+    names = {p.format(i=i) for i in range(n_engines)
+             for p, *_ in ENGINE_COMMANDS + ENGINE_OUTPUTS + (FORCE,)}
+    names |= {p for p, *_ in FLIGHT_INPUTS}
+    names |= {TANK[0].format(j=j) for j in range(n_tanks)}
+    return names
+
+
+def unknown_plugin_properties(names, n_engines: int) -> list[str]:
+    """Names that claim the plug-in's property space (engines, their forces and throttles) but
+    are not in the ICD; JSBSim's own properties are not the bridge's business."""
+    known = icd_names(n_engines)
+    return sorted(n for n in set(names) if n.startswith(PLUGIN_PREFIXES) and n not in known)
 
 
 @dataclass

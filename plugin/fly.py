@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from .atmosphere import engine_face
-from .bridge import AIRCRAFT_OUTPUTS, ENGINE_OUTPUTS, Bridge
+from .bridge import AIRCRAFT_OUTPUTS, ENGINE_OUTPUTS, Bridge, unknown_plugin_properties
 from .config import ConfigError, open_section
 from .engines import REPO_ROOT, load_engine
 from .engine_cli import UsageError, fmt
@@ -63,14 +63,20 @@ def load_installation(aircraft: str) -> Installation:
     return Installation(aircraft, tuple(types), tuple(tanks))
 
 
-def script_aircraft(script: Path) -> str:
+def read_script(script: Path) -> tuple[str, list[str]]:
+    """The aircraft a runscript uses and every property name it sets or tests."""
     try:
-        use = ET.parse(script).getroot().find("use")
+        root = ET.parse(script).getroot()
     except (ET.ParseError, OSError) as exc:
         raise UsageError(f"{script}: not a readable JSBSim runscript ({exc})") from None
+    use = root.find("use")
     if use is None or not use.get("aircraft"):
         raise UsageError(f"{script}: no <use aircraft=...> element")
-    return use.get("aircraft")
+    names = [e.get("name") for e in root.iter("set") if e.get("name")]
+    names += [e.text.strip() for e in root.iter("property") if e.text]
+    for cond in root.iter("condition"):
+        names += [tok for tok in (cond.text or "").split() if "/" in tok]
+    return use.get("aircraft"), names
 
 
 def main(args) -> int:
@@ -90,7 +96,12 @@ def run(args) -> int:
     script = Path(args.script).resolve()
     if not script.is_file():
         raise UsageError(f"{args.script}: no such runscript")
-    inst = load_installation(script_aircraft(script))
+    aircraft, names = read_script(script)
+    inst = load_installation(aircraft)
+    unknown = unknown_plugin_properties(names, len(inst.engine_types))
+    if unknown:
+        raise UsageError(f"{script}: property {unknown[0]} is not in the interface "
+                         "(docs/ICD.md lists the plug-in's properties)")
     models = {t: load_engine(t) for t in set(inst.engine_types)}
     engines = [models[t] for t in inst.engine_types]
     fdm = jsbsim.FGFDMExec(str(REPO_ROOT), None)
@@ -123,11 +134,14 @@ def run(args) -> int:
     burned = [0.0] * n
     costs = []
     frame = 0
+    slams = SlamLog(n)
     while True:
         t0 = time.perf_counter()
+        t_now = fdm.get_sim_time()
         for i, m in enumerate(engines):
             thr = bridge.commands(i)[0]
             states[i], outs[i] = m.step(states[i], _inputs(m, bridge, thr), dt)
+            slams.record(i, t_now, thr, outs[i].thrust_lbf, outs[i].n1_pct)
             bridge.write(i, outs[i], 0)
             burned[i] += bridge.burn(i, outs[i].fuel_flow_pph / 3600.0 * dt)
         costs.append(time.perf_counter() - t0)
@@ -151,7 +165,44 @@ def run(args) -> int:
         for i, o in enumerate(outs):
             print(f"  engine {i}: {o.phase} N1 {o.n1_pct:.1f} % N2 {o.n2_pct:.1f} % EGT "
                   f"{o.egt_degR / 1.8 - 273.15:.0f} C, fuel used {burned[i]:.0f} lb", file=report)
+        for line in slams.report():
+            print(line, file=report)
     return 0
+
+
+class SlamLog:
+    """Throttle slams (a change of 0.3 or more within one frame) and the response after each:
+    14 CFR Part 60 Appendix A times Ti and Tt (lever movement to 10 % and to 90 % of the change
+    of thrust and N1, the change taken up to the next slam or the end of the run)."""
+
+    def __init__(self, n: int) -> None:
+        self.prev = [None] * n
+        self.runs: list[list] = [[] for _ in range(n)]   # per engine: [t0, up, [(t, F, N1)...]]
+
+    def record(self, i: int, t: float, thr: float, thrust: float, n1: float) -> None:
+        if self.prev[i] is not None and abs(thr - self.prev[i][0]) >= 0.3:
+            self.runs[i].append([t, thr > self.prev[i][0], [(t, self.prev[i][1],
+                                                            self.prev[i][2])]])
+        self.prev[i] = (thr, thrust, n1)
+        if self.runs[i]:
+            self.runs[i][-1][2].append((t, thrust, n1))
+
+    def report(self) -> list[str]:
+        lines = []
+        for i, runs in enumerate(self.runs):
+            for t0, up, pts in runs:
+                words = []
+                for k, name in ((1, "thrust"), (2, "N1")):
+                    y0, y1 = pts[0][k], pts[-1][k]
+                    if abs(y1 - y0) < 1e-9:
+                        continue
+                    frac = [(p[0], (p[k] - y0) / (y1 - y0)) for p in pts]
+                    ti = next(t for t, f in frac if f >= 0.1) - t0
+                    tt = next(t for t, f in frac if f >= 0.9) - t0
+                    words.append(f"{name} Ti {ti:.2f} s Tt {tt:.2f} s")
+                lines.append(f"  engine {i} {'acceleration' if up else 'deceleration'} at "
+                             f"{t0:.2f} s: " + ", ".join(words))
+        return lines
 
 
 def _inputs(model, bridge: Bridge, throttle: float) -> EngineInputs:

@@ -64,8 +64,15 @@ def test_readme_first_command_runs_the_main_job():
 
 
 def test_bench_reports_medians_and_machine():
-    proc = run_cli("bench", "--repeats", "2", "--steps", "50")
-    assert "machine:" in proc.stdout and "median" in proc.stdout and "us/step" in proc.stdout
+    import json
+    proc = run_cli("bench", "--repeats", "3", "--steps", "100", "--json")
+    r = json.loads(proc.stdout)
+    assert r["machine"] and r["repeats"] == 3
+    assert r["jsbsim_b747_step_us"] > 0 and r["frame_us"]["aerothermo"] > 0
+    assert set(r["engine_step_us"]) == {"gexx/aerothermo", "cf6-class/aerothermo"}
+    assert r["engine_details"]["cf6-class"]["passes"] == 3
+    table = run_cli("bench", "--repeats", "3", "--steps", "100").stdout
+    assert "machine:" in table and "stock JSBSim B747 step" in table and " x" in table
 
 
 def test_table_a3_plot_script(tmp_path):

@@ -68,3 +68,29 @@ def test_icd_and_bridge_agree():
     tables = bridge.ENGINE_COMMANDS + bridge.ENGINE_OUTPUTS + (bridge.FORCE,) \
         + bridge.FLIGHT_INPUTS + (bridge.TANK,)
     assert documented == {t[0]: tuple(t[1:]) for t in tables}
+
+
+def test_a_property_outside_the_icd_is_refused(tmp_path):
+    script = tmp_path / "s.xml"
+    script.write_text('<runscript name="x"><use aircraft="B747P" initialize="reset00"/>'
+                      '<run start="0" end="1" dt="0.0083333333333">'
+                      '<event name="e"><condition>propulsion/engine[0]/n1 ge 50</condition>'
+                      '<set name="propulsion/engine[1]/oil-pressure-psi" value="3"/></event>'
+                      '</run></runscript>')
+    proc = run_cli("fly", str(script), check=False)
+    assert proc.returncode == 2, proc.stderr
+    assert "propulsion/engine[1]/oil-pressure-psi is not in the interface" in proc.stderr
+
+
+def test_accel_decel_scenario_prints_part60_times():
+    proc = run_cli("fly", str(ROOT / "scripts" / "b747p_accel_decel.xml"))
+    out = proc.stdout
+    for i in range(4):
+        acc = re.search(rf"engine {i} acceleration at 5.00 s: thrust Ti ([\d.]+) s Tt ([\d.]+) s",
+                        out)
+        dec = re.search(rf"engine {i} deceleration at 25.0\d s: thrust Ti ([\d.]+) s Tt ([\d.]+) s",
+                        out)
+        assert acc and dec, out
+        ti, tt = float(acc.group(1)), float(acc.group(2))
+        assert 0.0 < ti < tt <= 5.0          # 14 CFR 33.73-class acceleration
+        assert 0.0 < float(dec.group(1)) < float(dec.group(2))
