@@ -30,6 +30,7 @@ def add_parser(sub) -> None:
     ap.add_argument("--model", choices=("auto", "aerothermo", "tf"), default="aerothermo")
     ap.add_argument("--csv", metavar="PATH|-", help="write every ICD output as CSV")
     ap.add_argument("--every", type=int, default=1, help="write every Nth frame")
+    ap.add_argument("--realtime", action="store_true", help="pace the flight to the wall clock")
     ap.add_argument("--quiet", action="store_true")
     ap.set_defaults(func=main)
 
@@ -135,6 +136,8 @@ def run(args) -> int:
     costs = []
     frame = 0
     slams = SlamLog(n)
+    wall0 = time.perf_counter()
+    show = not args.quiet and sys.stderr.isatty()
     while True:
         t0 = time.perf_counter()
         t_now = fdm.get_sim_time()
@@ -152,8 +155,16 @@ def run(args) -> int:
                 row += [node.get_double_value() for node in bridge.engines[i].outputs]
             writer.writerow([fmt(v) for v in row + list(bridge.aircraft_state())
                              + [bridge.fuel_total_lbs()]])
+        if args.realtime:
+            lag = fdm.get_sim_time() - (time.perf_counter() - wall0)
+            if lag > 0:
+                time.sleep(lag)
+        if show and frame % 1200 == 0:
+            print(f"\r  t = {fdm.get_sim_time():7.1f} s", end="", file=sys.stderr, flush=True)
         if not fdm.run():
             break
+    if show:
+        print(file=sys.stderr)
     if sink is not None and sink is not sys.stdout:
         sink.close()
     if not args.quiet:

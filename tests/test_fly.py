@@ -94,3 +94,20 @@ def test_accel_decel_scenario_prints_part60_times():
         ti, tt = float(acc.group(1)), float(acc.group(2))
         assert 0.0 < ti < tt <= 5.0          # 14 CFR 33.73-class acceleration
         assert 0.0 < float(dec.group(1)) < float(dec.group(2))
+
+
+@pytest.mark.parametrize("ic", ["climb-10k", "cruise-fl350"])
+def test_set_running_in_flight_starts_balanced(tmp_path, ic):
+    sets = "".join(f'<set name="propulsion/engine[{i}]/set-running" value="1"/>'
+                   f'<set name="fcs/throttle-cmd-norm[{i}]" value="0.8"/>' for i in range(4))
+    script = tmp_path / "s.xml"
+    script.write_text(f'<runscript name="x"><use aircraft="B747P" initialize="{ic}"/>'
+                      '<run start="0" end="1.0" dt="0.008333333333333333"><event name="e">'
+                      '<condition>simulation/sim-time-sec ge 0</condition>' + sets +
+                      '</event></run></runscript>')
+    rows = csv_rows(run_cli("fly", str(script), "--csv", "-", "--quiet").stdout)
+    for i in range(4):
+        f0 = float(rows[0][f"propulsion/engine[{i}]/thrust-lbs"])
+        f1 = float(rows[-1][f"propulsion/engine[{i}]/thrust-lbs"])
+        assert f0 > 1000.0
+        assert abs(f1 / f0 - 1.0) < 0.01
