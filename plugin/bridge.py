@@ -40,6 +40,13 @@ FLIGHT_INPUTS = (
 )
 TANK = ("propulsion/tank[{j}]/contents-lbs", "in/out", "lbm", "0..capacity",
         "feed-tank contents: each frame's burn is drawn from it")
+SIMULATION = (
+    ("simulation/plugin-trim", "in", "-", "0/1",
+     "1 before or at the first frame: the plug-in trims for level flight at the initial condition"),
+)
+TRIM_PROPERTIES = ("ic/alpha-deg", "ic/gamma-deg", "fcs/pitch-trim-cmd-norm",
+                   "accelerations/udot-ft_sec2", "accelerations/wdot-ft_sec2",
+                   "accelerations/qdot-rad_sec2")
 AIRCRAFT_OUTPUTS = ("velocities/vg-fps", "velocities/vc-kts", "position/h-sl-ft",
                     "attitude/psi-deg", "velocities/r-rad_sec", "inertia/weight-lbs")
 PHASES = {"run": 4}       # regime codes; the sub-idle regimes add their own
@@ -50,7 +57,7 @@ def icd_names(n_engines: int, n_tanks: int = 64) -> set[str]:
     """Every property name of the ICD for this many engines."""
     names = {p.format(i=i) for i in range(n_engines)
              for p, *_ in ENGINE_COMMANDS + ENGINE_OUTPUTS + (FORCE,)}
-    names |= {p for p, *_ in FLIGHT_INPUTS}
+    names |= {p for p, *_ in FLIGHT_INPUTS + SIMULATION}
     names |= {TANK[0].format(j=j) for j in range(n_tanks)}
     return names
 
@@ -89,6 +96,8 @@ class Bridge:
                                             node(FORCE[0].format(i=i)),
                                             node(TANK[0].format(j=tank))))
         self.flight = tuple(node(p) for p, *_ in FLIGHT_INPUTS)
+        self.trim_request = node(SIMULATION[0][0])
+        self.trim_nodes = tuple(node(p) for p in TRIM_PROPERTIES)
         self.aircraft = tuple(node(p) for p in AIRCRAFT_OUTPUTS)
         self._pm = pm
         self.tanks: tuple = ()
@@ -129,6 +138,20 @@ class Bridge:
         take = min(have, lbm)
         n.set_double_value(have - take)
         return take
+
+    def set_trim_state(self, alpha_deg: float, trim_norm: float, thrust_lbf: float) -> None:
+        a, g, trim = self.trim_nodes[:3]
+        a.set_double_value(alpha_deg)
+        g.set_double_value(0.0)
+        trim.set_double_value(trim_norm)
+        for e in self.engines:
+            e.force.set_double_value(thrust_lbf)
+
+    def body_accelerations(self) -> tuple[float, float, float]:
+        return tuple(n.get_double_value() for n in self.trim_nodes[3:])
+
+    def set_throttle(self, i: int, throttle: float) -> None:
+        self.engines[i].throttle.set_double_value(throttle)
 
     def aircraft_state(self) -> tuple[float, ...]:
         return tuple(n.get_double_value() for n in self.aircraft)

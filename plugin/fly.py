@@ -31,6 +31,8 @@ def add_parser(sub) -> None:
     ap.add_argument("--csv", metavar="PATH|-", help="write every ICD output as CSV")
     ap.add_argument("--every", type=int, default=1, help="write every Nth frame")
     ap.add_argument("--realtime", action="store_true", help="pace the flight to the wall clock")
+    ap.add_argument("--trim", action="store_true",
+                    help="trim for level flight at the (airborne) initial condition")
     ap.add_argument("--quiet", action="store_true")
     ap.set_defaults(func=main)
 
@@ -116,6 +118,8 @@ def run(args) -> int:
     n = len(engines)
     fdm.run()                                  # the script's events at t = 0 are applied here
     states, outs = [None] * n, [None] * n
+    if args.trim or bridge.trim_request.get_double_value() >= 0.5:
+        _trim(fdm, bridge, engines, n)
     for i, m in enumerate(engines):
         thr, cutoff, starter, ign, set_running = bridge.commands(i)
         if not set_running:
@@ -179,6 +183,21 @@ def run(args) -> int:
         for line in slams.report():
             print(line, file=report)
     return 0
+
+
+def _trim(fdm, bridge, engines, n) -> None:
+    from .trim import TrimError, throttle_for_thrust, trim_level
+    if fdm["position/h-agl-ft"] < 50.0:
+        raise UsageError("--trim: the initial condition is on the ground; trim is for flight")
+    t = fdm.get_sim_time()
+    try:
+        alpha, trim, thrust = trim_level(fdm, bridge, n, 15000.0)
+        throttles = [throttle_for_thrust(m, bridge, thrust) for m in engines]
+    except TrimError as exc:
+        raise UsageError(f"--trim: {exc}") from None
+    for i, thr in enumerate(throttles):
+        bridge.set_throttle(i, thr)
+    del t
 
 
 class SlamLog:

@@ -65,7 +65,7 @@ def test_icd_and_bridge_agree():
     text = (ROOT / "docs" / "ICD.md").read_text()
     rows = re.findall(r"^\| `([^`]+)` \| ([^|]+) \| ([^|]+) \| ([^|]+) \| ([^|]+) \|$", text, re.M)
     documented = {r[0]: tuple(c.strip() for c in r[1:]) for r in rows}
-    tables = bridge.ENGINE_COMMANDS + bridge.ENGINE_OUTPUTS + (bridge.FORCE,) \
+    tables = bridge.ENGINE_COMMANDS + bridge.ENGINE_OUTPUTS + (bridge.FORCE,) + bridge.SIMULATION \
         + bridge.FLIGHT_INPUTS + (bridge.TANK,)
     assert documented == {t[0]: tuple(t[1:]) for t in tables}
 
@@ -111,3 +111,41 @@ def test_set_running_in_flight_starts_balanced(tmp_path, ic):
         f1 = float(rows[-1][f"propulsion/engine[{i}]/thrust-lbs"])
         assert f0 > 1000.0
         assert abs(f1 / f0 - 1.0) < 0.01
+
+
+@pytest.mark.parametrize("ic,how", [("climb-10k", "option"), ("climb-10k", "property")])
+def test_trim_gives_hands_off_level_flight(tmp_path, ic, how):
+    sets = "".join(f'<set name="propulsion/engine[{i}]/set-running" value="1"/>' for i in range(4))
+    if how == "property":
+        sets += '<set name="simulation/plugin-trim" value="1"/>'
+    script = tmp_path / "s.xml"
+    script.write_text(f'<runscript name="x"><use aircraft="B747P" initialize="{ic}"/>'
+                      '<run start="0" end="30.0" dt="0.008333333333333333"><event name="e">'
+                      '<condition>simulation/sim-time-sec ge 0</condition>' + sets +
+                      '</event></run></runscript>')
+    args = ["fly", str(script), "--csv", "-", "--quiet", "--every", "120"]
+    rows = csv_rows(run_cli(*(args + (["--trim"] if how == "option" else []))).stdout)
+    h = [float(r["position/h-sl-ft"]) for r in rows]
+    vc = [float(r["velocities/vc-kts"]) for r in rows]
+    assert max(h) - min(h) < 100.0
+    assert max(vc) - min(vc) < 2.0
+    thr = float(rows[-1]["propulsion/engine[0]/n1"])
+    assert 40.0 < thr < 100.0                     # a cruise-like fan speed, not idle or maximum
+
+
+def test_trim_on_the_ground_is_refused():
+    proc = run_cli("fly", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--trim", check=False)
+    assert proc.returncode == 2 and "on the ground" in proc.stderr
+
+
+def test_trim_refuses_a_level_flight_the_engines_cannot_hold(tmp_path):
+    """At FL350 / M0.80 the JSBSim B747 airframe needs more thrust than four cf6-class engines
+    give at maximum climb there: the trim says so rather than flying off level."""
+    sets = "".join(f'<set name="propulsion/engine[{i}]/set-running" value="1"/>' for i in range(4))
+    script = tmp_path / "s.xml"
+    script.write_text('<runscript name="x"><use aircraft="B747P" initialize="cruise-fl350"/>'
+                      '<run start="0" end="1.0" dt="0.008333333333333333"><event name="e">'
+                      '<condition>simulation/sim-time-sec ge 0</condition>' + sets +
+                      '</event></run></runscript>')
+    proc = run_cli("fly", str(script), "--trim", check=False)
+    assert proc.returncode == 2 and "outside the engines' idle-to-maximum range" in proc.stderr

@@ -1,0 +1,65 @@
+"""Trim for level flight at an airborne initial condition, done by the plug-in.
+
+JSBSim's own trim moves throttles only through JSBSim engines; here the engines are the plug-in's.
+Unknowns: angle of attack (pitch attitude = alpha in level flight), pitch trim and the thrust of
+each engine; residuals: body accelerations udot, wdot and pitch acceleration qdot, evaluated by
+JSBSim's initial-condition run. Then the throttle that gives that thrust is found on the engine
+model's steady states, and the engines start there.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .atmosphere import engine_face
+from .interfaces import EngineInputs
+
+
+class TrimError(RuntimeError):
+    pass
+
+
+def _residual(fdm, bridge, alpha_deg: float, trim_norm: float, thrust_lbf: float) -> np.ndarray:
+    bridge.set_trim_state(alpha_deg, trim_norm, thrust_lbf)
+    fdm.run_ic()
+    return np.array(bridge.body_accelerations())
+
+
+def trim_level(fdm, bridge, n_engines: int, thrust_guess_lbf: float) -> tuple[float, float, float]:
+    """(alpha deg, pitch trim norm, thrust per engine lbf) for level unaccelerated flight."""
+    z = np.array([3.0, 0.0, thrust_guess_lbf])
+    scale = np.array([1.0, 0.1, 1000.0])
+    for _ in range(30):
+        r = _residual(fdm, bridge, *z)
+        if np.max(np.abs(r * np.array([1.0, 1.0, 100.0]))) < 1e-3:
+            return float(z[0]), float(z[1]), float(z[2])
+        jac = np.empty((3, 3))
+        for j in range(3):
+            zp = z.copy()
+            zp[j] += 1e-3 * scale[j]
+            jac[:, j] = (_residual(fdm, bridge, *zp) - r) / (1e-3 * scale[j])
+        dz = np.linalg.solve(jac, -r)
+        z = z + dz
+        if not (-5.0 < z[0] < 15.0 and -1.0 < z[1] < 1.0 and z[2] > 0.0):
+            break
+    raise TrimError("no level-flight trim at this initial condition "
+                    f"(alpha {z[0]:.1f} deg, pitch trim {z[1]:.2f}, thrust {z[2]:.0f} lbf)")
+
+
+def throttle_for_thrust(model, bridge, thrust_lbf: float) -> float:
+    """Throttle whose steady state gives thrust_lbf at the current flight condition."""
+    pamb, tamb, mach, v = bridge.flight_condition()
+    p2, t2 = engine_face(pamb, tamb, mach, model.p.inlet_recovery)
+
+    def thrust(thr: float) -> float:
+        inp, _ = model.clamp_inputs(EngineInputs(model.lever_from_throttle(thr), p2, t2, pamb, v))
+        return model.initial_state(inp)[1].thrust_lbf
+
+    lo, hi = 0.0, 1.0
+    if not thrust(lo) <= thrust_lbf <= thrust(hi):
+        raise TrimError(f"level flight needs {thrust_lbf:.0f} lbf per engine, outside the "
+                        "engines' idle-to-maximum range here")
+    for _ in range(24):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if thrust(mid) < thrust_lbf else (lo, mid)
+    return 0.5 * (lo + hi)
