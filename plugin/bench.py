@@ -118,7 +118,7 @@ def plugin_frame(steps: int, repeats: int) -> list[float]:
     fdm.load_model("B747P")
     fdm.load_ic("reset00", True)
     fdm.run_ic()
-    bridge.find_tanks()
+    bridge.after_load()
     dt = fdm.get_delta_t()
 
     def inputs(m):

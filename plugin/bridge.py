@@ -44,20 +44,29 @@ SIMULATION = (
     ("simulation/plugin-trim", "in", "-", "0/1",
      "1 before or at the first frame: the plug-in trims for level flight at the initial condition"),
 )
+AUTOPILOT = (
+    ("ap/altitude-hold", "in", "-", "0/1", "altitude hold on the elevator (B747P autopilot)"),
+    ("ap/heading-hold", "in", "-", "0/1", "heading hold through bank, sideslip-zeroing rudder"),
+    ("ap/altitude-setpoint-ft", "in/out", "ft", "0..45000",
+     "held altitude; 0 = the altitude at engagement (the plug-in latches it)"),
+    ("ap/heading-setpoint-deg", "in/out", "deg", "0..360",
+     "held heading (360 for north); 0 = the heading at engagement (the plug-in latches it)"),
+)
 TRIM_PROPERTIES = ("ic/alpha-deg", "ic/gamma-deg", "fcs/pitch-trim-cmd-norm",
                    "accelerations/udot-ft_sec2", "accelerations/wdot-ft_sec2",
                    "accelerations/qdot-rad_sec2")
 AIRCRAFT_OUTPUTS = ("velocities/vg-fps", "velocities/vc-kts", "position/h-sl-ft",
                     "attitude/psi-deg", "velocities/r-rad_sec", "inertia/weight-lbs")
 PHASES = {"run": 4}       # regime codes; the sub-idle regimes add their own
-PLUGIN_PREFIXES = ("propulsion/engine[", "external_reactions/engine", "fcs/throttle-cmd-norm[")
+PLUGIN_PREFIXES = ("propulsion/engine[", "external_reactions/engine", "fcs/throttle-cmd-norm[",
+                   "ap/")
 
 
 def icd_names(n_engines: int, n_tanks: int = 64) -> set[str]:
     """Every property name of the ICD for this many engines."""
     names = {p.format(i=i) for i in range(n_engines)
              for p, *_ in ENGINE_COMMANDS + ENGINE_OUTPUTS + (FORCE,)}
-    names |= {p for p, *_ in FLIGHT_INPUTS + SIMULATION}
+    names |= {p for p, *_ in FLIGHT_INPUTS + SIMULATION + AUTOPILOT}
     names |= {TANK[0].format(j=j) for j in range(n_tanks)}
     return names
 
@@ -97,15 +106,21 @@ class Bridge:
                                             node(TANK[0].format(j=tank))))
         self.flight = tuple(node(p) for p, *_ in FLIGHT_INPUTS)
         self.trim_request = node(SIMULATION[0][0])
+        self.ap: tuple = ()              # declared by the aircraft's autopilot system
+        self._ap_engaged = [False, False]
+        self._h = node("position/h-sl-ft")
+        self._psi = node("attitude/psi-deg")
         self.trim_nodes = tuple(node(p) for p in TRIM_PROPERTIES)
         self.aircraft = tuple(node(p) for p in AIRCRAFT_OUTPUTS)
         self._pm = pm
         self.tanks: tuple = ()
 
-    def find_tanks(self) -> None:
-        """The aircraft's tanks (after the model is loaded)."""
+    def after_load(self) -> None:
+        """The aircraft's tanks and autopilot properties, once the model is loaded."""
         names = [TANK[0].format(j=j) for j in range(64)]
         self.tanks = tuple(self._pm.get_node(n, False) for n in names if self._pm.hasNode(n))
+        if all(self._pm.hasNode(p) for p, *_ in AUTOPILOT):
+            self.ap = tuple(self._pm.get_node(p, False) for p, *_ in AUTOPILOT)
 
     def fuel_total_lbs(self) -> float:
         return sum(n.get_double_value() for n in self.tanks)
@@ -138,6 +153,18 @@ class Bridge:
         take = min(have, lbm)
         n.set_double_value(have - take)
         return take
+
+    def latch_autopilot(self) -> None:
+        """On engagement, a setpoint of 0 takes the current altitude or heading."""
+        if not self.ap:
+            return
+        alt_hold, hdg_hold, alt_set, hdg_set = self.ap
+        for k, (hold, setp, now) in enumerate(((alt_hold, alt_set, self._h),
+                                               (hdg_hold, hdg_set, self._psi))):
+            on = hold.get_double_value() >= 0.5
+            if on and not self._ap_engaged[k] and setp.get_double_value() == 0.0:
+                setp.set_double_value(now.get_double_value())
+            self._ap_engaged[k] = on
 
     def set_trim_state(self, alpha_deg: float, trim_norm: float, thrust_lbf: float) -> None:
         a, g, trim = self.trim_nodes[:3]

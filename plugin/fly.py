@@ -113,7 +113,7 @@ def run(args) -> int:
     if not fdm.load_script(str(script)):
         raise UsageError(f"{script}: JSBSim could not load it")
     fdm.run_ic()
-    bridge.find_tanks()
+    bridge.after_load()
     dt = fdm.get_delta_t()
     n = len(engines)
     fdm.run()                                  # the script's events at t = 0 are applied here
@@ -145,6 +145,7 @@ def run(args) -> int:
     while True:
         t0 = time.perf_counter()
         t_now = fdm.get_sim_time()
+        bridge.latch_autopilot()
         for i, m in enumerate(engines):
             thr = bridge.commands(i)[0]
             states[i], outs[i] = m.step(states[i], _inputs(m, bridge, thr), dt)

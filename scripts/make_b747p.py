@@ -67,6 +67,9 @@ def derive(src: Path) -> tuple[str, list[tuple[int, tuple[float, float, float], 
         d = ET.SubElement(f, "direction")
         for a, v in zip("xyz", axis):
             ET.SubElement(d, a).text = f" {v:.6g} "
+    # the autopilot (aircraft/B747P/Systems/autopilot.xml), evaluated before the FCS
+    fcs = root.find("flight_control")
+    root.insert(list(root).index(fcs), ET.Element("system", file="autopilot"))
     ET.indent(tree, space="    ")
     return ET.tostring(root, encoding="unicode"), engines
 

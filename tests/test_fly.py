@@ -66,6 +66,7 @@ def test_icd_and_bridge_agree():
     rows = re.findall(r"^\| `([^`]+)` \| ([^|]+) \| ([^|]+) \| ([^|]+) \| ([^|]+) \|$", text, re.M)
     documented = {r[0]: tuple(c.strip() for c in r[1:]) for r in rows}
     tables = bridge.ENGINE_COMMANDS + bridge.ENGINE_OUTPUTS + (bridge.FORCE,) + bridge.SIMULATION \
+        + bridge.AUTOPILOT \
         + bridge.FLIGHT_INPUTS + (bridge.TANK,)
     assert documented == {t[0]: tuple(t[1:]) for t in tables}
 
@@ -149,3 +150,29 @@ def test_trim_refuses_a_level_flight_the_engines_cannot_hold(tmp_path):
                       '</event></run></runscript>')
     proc = run_cli("fly", str(script), "--trim", check=False)
     assert proc.returncode == 2 and "outside the engines' idle-to-maximum range" in proc.stderr
+
+
+def test_autopilot_holds_altitude_and_heading_with_an_engine_out():
+    """The 5-minute hands-off hold at climb-10k with engine 0 at idle (a shutdown needs the
+    sub-idle regimes): altitude within 300 ft, heading within 5 degrees of engagement."""
+    rows = csv_rows(run_cli("fly", str(ROOT / "scripts" / "b747p_engine_out_hold.xml"),
+                            "--csv", "-", "--quiet", "--every", "120").stdout)
+    assert float(rows[-1]["time_s"]) == pytest.approx(300.0, abs=0.05)
+    assert float(rows[-1]["propulsion/engine[0]/n1"]) < 40.0          # engine 0 is at idle
+    engaged = [r for r in rows if float(r["time_s"]) >= 1.0]
+    h0, psi0 = float(engaged[0]["position/h-sl-ft"]), float(engaged[0]["attitude/psi-deg"])
+    assert max(abs(float(r["position/h-sl-ft"]) - h0) for r in engaged) < 300.0
+    assert max(abs(float(r["attitude/psi-deg"]) - psi0) for r in engaged) < 5.0
+
+
+def test_autopilot_follows_new_setpoints(tmp_path):
+    text = (ROOT / "scripts" / "b747p_engine_out_hold.xml").read_text()
+    text = text.replace('<set name="fcs/throttle-cmd-norm[0]" value="0"/>',
+                        '<set name="ap/heading-setpoint-deg" value="170"/>'
+                        '<set name="ap/altitude-setpoint-ft" value="10500"/>')
+    text = text.replace('end="300.0"', 'end="120.0"')
+    script = tmp_path / "s.xml"
+    script.write_text(text)
+    last = csv_rows(run_cli("fly", str(script), "--csv", "-", "--quiet", "--every", "120").stdout)[-1]
+    assert float(last["attitude/psi-deg"]) == pytest.approx(170.0, abs=1.0)
+    assert float(last["position/h-sl-ft"]) == pytest.approx(10500.0, abs=50.0)

@@ -187,6 +187,7 @@
             </direction>
         </force>
     </external_reactions>
+    <system file="autopilot" />
     <flight_control name="FCS: B747">
         <channel name="all">
             <summer name="Pitch Trim Sum">
