@@ -20,8 +20,8 @@ VENV = ROOT / ".venv"
 PY = VENV / ("Scripts/python.exe" if os.name == "nt" else "bin/python")
 STAMP = VENV / ".installed"
 
-MAIN_JOB = ["-m", "plugin", "engine", "gexx", "--until", "20", "--at", "0", "pla=100",
-            "--at", "1", "pla=70", "--at", "10", "pla=100", "--csv", "logs/gexx_slam.csv"]
+MAIN_JOB = ["-m", "plugin", "fly", "scripts/b747p_takeoff_roll.xml", "--csv",
+            "logs/b747p_takeoff_roll.csv", "--every", "12"]
 
 
 def ensure_env() -> None:

@@ -58,9 +58,10 @@ def test_readme_first_command_runs_the_main_job():
     proc = subprocess.run([sys.executable, *cmd[1:]], cwd=ROOT, capture_output=True, text=True,
                           timeout=600, env=dict(os.environ))
     assert proc.returncode == 0, proc.stderr
-    assert "thrust" in proc.stdout and "time history: logs/gexx_slam.csv" in proc.stdout
-    rows = csv_rows((ROOT / "logs" / "gexx_slam.csv").read_text())
-    assert len(rows) == 1001 and float(rows[-1]["time_s"]) == pytest.approx(20.0)
+    assert "30.0 s flown" in proc.stdout and "engine 3: run" in proc.stdout
+    rows = csv_rows((ROOT / "logs" / "b747p_takeoff_roll.csv").read_text())
+    assert len(rows) == 300 and float(rows[-1]["time_s"]) == pytest.approx(30.0, abs=0.01)
+    assert float(rows[-1]["velocities/vg-fps"]) > 250.0
 
 
 def test_bench_reports_medians_and_machine():
