@@ -130,6 +130,9 @@ class Bridge:
         p, t, m, v = (n.get_double_value() for n in self.flight)
         return p / 144.0, t, m, v
 
+    def throttle(self, i: int) -> float:
+        return self.engines[i].throttle.get_double_value()
+
     def commands(self, i: int) -> tuple[float, bool, bool, bool, bool]:
         e = self.engines[i]
         return (e.throttle.get_double_value(), e.cutoff.get_double_value() >= 0.5,

@@ -125,7 +125,7 @@ def run(args) -> int:
         if not set_running:
             raise UsageError(f"engine {i}: set-running is 0; engines that start from rest need the "
                              "sub-idle regimes, not available yet")
-        states[i], outs[i] = m.initial_state(_inputs(m, bridge, thr))
+        states[i], outs[i] = m.initial_state(_inputs(m, bridge.flight_condition(), thr))
         bridge.write(i, outs[i], 0)
     writer = sink = None
     if args.csv:
@@ -146,9 +146,10 @@ def run(args) -> int:
         t0 = time.perf_counter()
         t_now = fdm.get_sim_time()
         bridge.latch_autopilot()
+        fc = bridge.flight_condition()
         for i, m in enumerate(engines):
-            thr = bridge.commands(i)[0]
-            states[i], outs[i] = m.step(states[i], _inputs(m, bridge, thr), dt)
+            thr = bridge.throttle(i)
+            states[i], outs[i] = m.step(states[i], _inputs(m, fc, thr), dt)
             slams.record(i, t_now, thr, outs[i].thrust_lbf, outs[i].n1_pct)
             bridge.write(i, outs[i], 0)
             burned[i] += bridge.burn(i, outs[i].fuel_flow_pph / 3600.0 * dt)
@@ -236,8 +237,8 @@ class SlamLog:
         return lines
 
 
-def _inputs(model, bridge: Bridge, throttle: float) -> EngineInputs:
-    pamb, tamb, mach, v = bridge.flight_condition()
+def _inputs(model, fc: tuple[float, float, float, float], throttle: float) -> EngineInputs:
+    pamb, tamb, mach, v = fc
     p2, t2 = engine_face(pamb, tamb, mach, model.p.inlet_recovery)
     lever = model.lever_from_throttle(min(max(throttle, 0.0), 1.0))
     inp, _ = model.clamp_inputs(EngineInputs(lever, p2, t2, pamb, v))
