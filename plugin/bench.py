@@ -101,8 +101,9 @@ def stock_b747_step(steps: int, repeats: int) -> list[float]:
     return _median_us(run, steps, repeats)
 
 
-def plugin_frame(steps: int, repeats: int) -> list[float]:
-    """A B747P frame on the runway at take-off throttle: JSBSim step, bridge, four engines."""
+def plugin_frame(steps: int, repeats: int, record: bool = False) -> list[float]:
+    """A B747P frame on the runway at take-off throttle: JSBSim step, bridge, four engines
+    (and, with record, the Rerun recording at fly's default rate, to a temporary file)."""
     os.environ.setdefault("JSBSIM_DEBUG", "0")
     import jsbsim
     from .atmosphere import engine_face
@@ -127,6 +128,14 @@ def plugin_frame(steps: int, repeats: int) -> list[float]:
         return EngineInputs(1.0, p2, t2, pamb, v)
 
     states = [m.initial_state(inputs(m))[0] for m in models]
+    recorder = None
+    if record:
+        import tempfile
+        from pathlib import Path
+        from .telemetry import Recorder
+        tmp = tempfile.mkdtemp()
+        recorder = Recorder(Path(tmp) / "bench.rrd", len(models))
+    frame = [0]
 
     def run(n):
         for _ in range(n):
@@ -135,15 +144,29 @@ def plugin_frame(steps: int, repeats: int) -> list[float]:
                 states[i], o = m.step(states[i], inputs(m), dt)
                 bridge.write(i, o, 0)
                 bridge.burn(i, o.fuel_flow_pph / 3600.0 * dt)
+            frame[0] += 1
+            if recorder is not None and frame[0] % 4 == 0:
+                vals = [[node.get_double_value() for node in e.outputs[:3]]
+                        + [e.outputs[4].get_double_value(), e.outputs[5].get_double_value(),
+                           e.outputs[7].get_double_value(), e.outputs[8].get_double_value()]
+                        for e in bridge.engines]
+                vg, vc, h, psi, r, _ = bridge.aircraft_state()
+                recorder.frame(fdm.get_sim_time(), vals, (h, vc, psi, r, bridge.fuel_total_lbs()))
+            if recorder is not None:
+                recorder.cost_of_frame(fdm.get_sim_time(), 0.0)
             fdm.run()
     run(50)
-    return _median_us(run, max(200, steps // 4), repeats)
+    out = _median_us(run, max(200, steps // 4), repeats)
+    if recorder is not None:
+        recorder.close()
+    return out
 
 
 def main(args) -> int:
     repeats = max(3, args.repeats)
     stock = statistics.median(stock_b747_step(args.steps * 4, repeats))
     frame = statistics.median(plugin_frame(args.steps, repeats))
+    frame_rec = statistics.median(plugin_frame(args.steps, repeats, record=True))
     engines = {}
     infos = {}
     for name in ("gexx", "cf6-class"):
@@ -152,6 +175,8 @@ def main(args) -> int:
         infos[name] = info
     result = {"machine": machine(), "repeats": repeats, "jsbsim_b747_step_us": stock,
               "frame_us": {"aerothermo": frame, "tf": None},
+              "frame_recording_us": frame_rec,
+              "recording_overhead_pct": 100.0 * (frame_rec / frame - 1.0),
               "engine_step_us": engines, "engine_details": infos}
     if args.json:
         print(json.dumps(result))
@@ -160,6 +185,8 @@ def main(args) -> int:
     print(f"  stock JSBSim B747 step (four built-in engines): {stock:8.1f} us   1.0 x")
     print(f"  B747P frame, four cf6-class aerothermo engines: {frame:8.1f} us "
           f"{frame / stock:6.1f} x")
+    print(f"  the same, recording to Rerun (30 Hz):            {frame_rec:8.1f} us "
+          f"{frame_rec / stock:6.1f} x   (+{100.0 * (frame_rec / frame - 1.0):.1f} %)")
     print("  B747P frame, four TF engines:                    (transfer-function models not "
           "available yet)")
     for k, v in engines.items():

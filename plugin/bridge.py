@@ -157,6 +157,11 @@ class Bridge:
         n.set_double_value(have - take)
         return take
 
+    def ap_modes(self) -> tuple[float, float]:
+        if not self.ap:
+            return 0.0, 0.0
+        return self.ap[0].get_double_value(), self.ap[1].get_double_value()
+
     def latch_autopilot(self) -> None:
         """On engagement, a setpoint of 0 takes the current altitude or heading."""
         if not self.ap:

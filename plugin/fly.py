@@ -31,6 +31,13 @@ def add_parser(sub) -> None:
     ap.add_argument("--csv", metavar="PATH|-", help="write every ICD output as CSV")
     ap.add_argument("--every", type=int, default=1, help="write every Nth frame")
     ap.add_argument("--realtime", action="store_true", help="pace the flight to the wall clock")
+    ap.add_argument("--rerun", metavar="PATH",
+                    help="recording file (default logs/<YYYYmmdd-HHMMSS>_<script>.rrd)")
+    ap.add_argument("--no-rerun", action="store_true", help="do not record")
+    ap.add_argument("--rerun-live", action="store_true",
+                    help="stream to a Rerun viewer on 127.0.0.1:9876 as well")
+    ap.add_argument("--record-every", type=int, default=4,
+                    help="record every Nth frame (default 4: 30 Hz at JSBSim's 120 Hz)")
     ap.add_argument("--trim", action="store_true",
                     help="trim for level flight at the (airborne) initial condition")
     ap.add_argument("--quiet", action="store_true")
@@ -140,8 +147,58 @@ def run(args) -> int:
     costs = []
     frame = 0
     slams = SlamLog(n)
+    recorder = None
+    if not args.no_rerun:
+        from .telemetry import Recorder
+        path = Path(args.rerun) if args.rerun else REPO_ROOT / "logs" / (
+            time.strftime("%Y%m%d-%H%M%S") + f"_{script.stem}.rrd")
+        recorder = Recorder(path, n, live=args.rerun_live)
+        t0_s = fdm.get_sim_time()
+        for i, o in enumerate(outs):
+            recorder.event(t0_s, f"engine {i}: running at throttle {bridge.throttle(i):.2f} "
+                                 f"(N1 {o.n1_pct:.1f} %, {o.thrust_lbf:.0f} lbf)")
+        if args.trim or bridge.trim_request.get_double_value() >= 0.5:
+            recorder.event(t0_s, "trimmed for level flight at the initial condition")
+    last_cmd = [tuple(bridge.commands(i)[:4]) for i in range(n)]
+    last_phase = [o.phase for o in outs]
+    last_ap = [0.0, 0.0]
+    interrupted = False
     wall0 = time.perf_counter()
     show = not args.quiet and sys.stderr.isatty()
+    try:
+        frame = _fly_loop(args, fdm, bridge, engines, states, outs, dt, burned, costs, slams,
+                          writer, recorder, last_cmd, last_phase, last_ap, show, wall0)
+    except KeyboardInterrupt:
+        interrupted = True
+        frame = len(costs)
+    finally:
+        if recorder is not None:
+            recorder.close()
+    if show:
+        print(file=sys.stderr)
+    if sink is not None and sink is not sys.stdout:
+        sink.close()
+    if not args.quiet:
+        report = sys.stderr if args.csv == "-" else sys.stdout
+        costs.sort()
+        print(f"{script.name}: {fdm.get_sim_time():.1f} s flown, {frame} frames"
+              + (" (interrupted)" if interrupted else "") + "; engine work "
+              f"median {1e6 * costs[len(costs) // 2]:.0f} us, 99th percentile "
+              f"{1e6 * costs[int(0.99 * (len(costs) - 1))]:.0f} us per frame", file=report)
+        for i, o in enumerate(outs):
+            print(f"  engine {i}: {o.phase} N1 {o.n1_pct:.1f} % N2 {o.n2_pct:.1f} % EGT "
+                  f"{o.egt_degR / 1.8 - 273.15:.0f} C, fuel used {burned[i]:.0f} lb", file=report)
+        for line in slams.report():
+            print(line, file=report)
+    if recorder is not None and recorder.ok:
+        print(f"recording: {recorder.path}", file=sys.stderr if args.csv == "-" else sys.stdout)
+    return 130 if interrupted else 0
+
+
+def _fly_loop(args, fdm, bridge, engines, states, outs, dt, burned, costs, slams, writer,
+              recorder, last_cmd, last_phase, last_ap, show, wall0) -> int:
+    n = len(engines)
+    frame = 0
     while True:
         t0 = time.perf_counter()
         t_now = fdm.get_sim_time()
@@ -155,6 +212,9 @@ def run(args) -> int:
             burned[i] += bridge.burn(i, outs[i].fuel_flow_pph / 3600.0 * dt)
         costs.append(time.perf_counter() - t0)
         frame += 1
+        if recorder is not None:
+            _record(recorder, bridge, t_now, frame, args.record_every, outs, costs[-1],
+                    last_cmd, last_phase, last_ap)
         if writer is not None and frame % args.every == 0:
             row = [fdm.get_sim_time()]
             for i in range(n):
@@ -169,22 +229,40 @@ def run(args) -> int:
             print(f"\r  t = {fdm.get_sim_time():7.1f} s", end="", file=sys.stderr, flush=True)
         if not fdm.run():
             break
-    if show:
-        print(file=sys.stderr)
-    if sink is not None and sink is not sys.stdout:
-        sink.close()
-    if not args.quiet:
-        report = sys.stderr if args.csv == "-" else sys.stdout
-        costs.sort()
-        print(f"{script.name}: {fdm.get_sim_time():.1f} s flown, {frame} frames; engine work "
-              f"median {1e6 * costs[len(costs) // 2]:.0f} us, 99th percentile "
-              f"{1e6 * costs[int(0.99 * (len(costs) - 1))]:.0f} us per frame", file=report)
-        for i, o in enumerate(outs):
-            print(f"  engine {i}: {o.phase} N1 {o.n1_pct:.1f} % N2 {o.n2_pct:.1f} % EGT "
-                  f"{o.egt_degR / 1.8 - 273.15:.0f} C, fuel used {burned[i]:.0f} lb", file=report)
-        for line in slams.report():
-            print(line, file=report)
-    return 0
+    return frame
+
+
+def _record(recorder, bridge, t, frame, every, outs, cost_s, last_cmd, last_phase,
+            last_ap) -> None:
+    """Events and the frame cost every frame (commands, regimes, autopilot); traces every
+    `every` frames."""
+    recorder.cost_of_frame(t, 1e6 * cost_s)
+    for i, o in enumerate(outs):
+        thr, *switches = bridge.commands(i)
+        if abs(thr - last_cmd[i][0]) >= 0.05:
+            recorder.event(t, f"engine {i}: throttle {last_cmd[i][0]:.2f} -> {thr:.2f}")
+        for name, was, now in zip(("fuel cutoff", "starter", "ignition"), last_cmd[i][1:4],
+                                  switches[:3]):
+            if was != now:
+                recorder.event(t, f"engine {i}: {name} {'on' if now else 'off'}")
+        if abs(thr - last_cmd[i][0]) >= 0.05 or tuple(switches[:3]) != last_cmd[i][1:4]:
+            last_cmd[i] = (thr, *switches[:3])
+        if o.phase != last_phase[i]:
+            recorder.event(t, f"engine {i}: {last_phase[i]} -> {o.phase}")
+            last_phase[i] = o.phase
+    for k, (name, v) in enumerate(zip(("altitude hold", "heading hold"), bridge.ap_modes())):
+        if v != last_ap[k]:
+            recorder.event(t, f"autopilot {name} {'engaged' if v >= 0.5 else 'off'}")
+            last_ap[k] = v
+    if frame % every:
+        return
+    engine_values = [[node.get_double_value() for node in e.outputs[:3]]
+                     + [e.outputs[4].get_double_value(), e.outputs[5].get_double_value(),
+                        e.outputs[7].get_double_value(), e.outputs[8].get_double_value()]
+                     for e in bridge.engines]
+    vg, vc, h, psi, r, _ = bridge.aircraft_state()
+    recorder.frame(t, engine_values, (h, vc, psi, r * 57.29577951308232,
+                                      bridge.fuel_total_lbs()))
 
 
 def _trim(fdm, bridge, engines, n) -> None:

@@ -13,7 +13,7 @@ from plugin import bridge
 
 @pytest.fixture(scope="module")
 def takeoff_roll():
-    proc = run_cli("fly", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--csv", "-")
+    proc = run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--csv", "-")
     return csv_rows(proc.stdout), proc.stderr
 
 
@@ -56,7 +56,7 @@ def test_unknown_aircraft_is_refused(tmp_path):
     script = tmp_path / "s.xml"
     script.write_text('<runscript name="x"><use aircraft="C172" initialize="reset00"/>'
                       '<run start="0" end="1" dt="0.01"/></runscript>')
-    proc = run_cli("fly", str(script), check=False)
+    proc = run_cli("fly", "--no-rerun", str(script), check=False)
     assert proc.returncode == 2 and "is not one of the plug-in's aircraft" in proc.stderr
     assert "Traceback" not in proc.stderr
 
@@ -78,13 +78,13 @@ def test_a_property_outside_the_icd_is_refused(tmp_path):
                       '<event name="e"><condition>propulsion/engine[0]/n1 ge 50</condition>'
                       '<set name="propulsion/engine[1]/oil-pressure-psi" value="3"/></event>'
                       '</run></runscript>')
-    proc = run_cli("fly", str(script), check=False)
+    proc = run_cli("fly", "--no-rerun", str(script), check=False)
     assert proc.returncode == 2, proc.stderr
     assert "propulsion/engine[1]/oil-pressure-psi is not in the interface" in proc.stderr
 
 
 def test_accel_decel_scenario_prints_part60_times():
-    proc = run_cli("fly", str(ROOT / "scripts" / "b747p_accel_decel.xml"))
+    proc = run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_accel_decel.xml"))
     out = proc.stdout
     for i in range(4):
         acc = re.search(rf"engine {i} acceleration at 5.00 s: thrust Ti ([\d.]+) s Tt ([\d.]+) s",
@@ -106,7 +106,7 @@ def test_set_running_in_flight_starts_balanced(tmp_path, ic):
                       '<run start="0" end="1.0" dt="0.008333333333333333"><event name="e">'
                       '<condition>simulation/sim-time-sec ge 0</condition>' + sets +
                       '</event></run></runscript>')
-    rows = csv_rows(run_cli("fly", str(script), "--csv", "-", "--quiet").stdout)
+    rows = csv_rows(run_cli("fly", "--no-rerun", str(script), "--csv", "-", "--quiet").stdout)
     for i in range(4):
         f0 = float(rows[0][f"propulsion/engine[{i}]/thrust-lbs"])
         f1 = float(rows[-1][f"propulsion/engine[{i}]/thrust-lbs"])
@@ -135,7 +135,7 @@ def test_trim_gives_hands_off_level_flight(tmp_path, ic, how):
 
 
 def test_trim_on_the_ground_is_refused():
-    proc = run_cli("fly", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--trim", check=False)
+    proc = run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--trim", check=False)
     assert proc.returncode == 2 and "on the ground" in proc.stderr
 
 
@@ -148,14 +148,14 @@ def test_trim_refuses_a_level_flight_the_engines_cannot_hold(tmp_path):
                       '<run start="0" end="1.0" dt="0.008333333333333333"><event name="e">'
                       '<condition>simulation/sim-time-sec ge 0</condition>' + sets +
                       '</event></run></runscript>')
-    proc = run_cli("fly", str(script), "--trim", check=False)
+    proc = run_cli("fly", "--no-rerun", str(script), "--trim", check=False)
     assert proc.returncode == 2 and "outside the engines' idle-to-maximum range" in proc.stderr
 
 
 def test_autopilot_holds_altitude_and_heading_with_an_engine_out():
     """The 5-minute hands-off hold at climb-10k with engine 0 at idle (a shutdown needs the
     sub-idle regimes): altitude within 300 ft, heading within 5 degrees of engagement."""
-    rows = csv_rows(run_cli("fly", str(ROOT / "scripts" / "b747p_engine_out_hold.xml"),
+    rows = csv_rows(run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_engine_out_hold.xml"),
                             "--csv", "-", "--quiet", "--every", "120").stdout)
     assert float(rows[-1]["time_s"]) == pytest.approx(300.0, abs=0.05)
     assert float(rows[-1]["propulsion/engine[0]/n1"]) < 40.0          # engine 0 is at idle
@@ -173,6 +173,6 @@ def test_autopilot_follows_new_setpoints(tmp_path):
     text = text.replace('end="300.0"', 'end="120.0"')
     script = tmp_path / "s.xml"
     script.write_text(text)
-    last = csv_rows(run_cli("fly", str(script), "--csv", "-", "--quiet", "--every", "120").stdout)[-1]
+    last = csv_rows(run_cli("fly", "--no-rerun", str(script), "--csv", "-", "--quiet", "--every", "120").stdout)[-1]
     assert float(last["attitude/psi-deg"]) == pytest.approx(170.0, abs=1.0)
     assert float(last["position/h-sl-ft"]) == pytest.approx(10500.0, abs=50.0)

@@ -1,0 +1,120 @@
+"""Every flight leaves a Rerun recording: read back with rerun-sdk and checked against the CSV of
+the same flight; events and blueprint stored; faults handled."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import ROOT, csv_rows, run_cli
+from plugin.telemetry import ENGINE_SERIES
+
+
+def read_back(path, contents: str):
+    import rerun as rr
+    with rr.server.Server(host="127.0.0.1", datasets={"d": [str(path)]}) as srv:
+        ds = rr.catalog.CatalogClient(srv.url()).get_dataset("d")
+        return ds.filter_contents(contents).reader(index="sim_time").to_pandas()
+
+
+def seconds(series) -> list[float]:
+    return [t.total_seconds() if hasattr(t, "total_seconds") else t / 1e9 for t in series]
+
+
+@pytest.fixture(scope="module")
+def roll(tmp_path_factory):
+    d = tmp_path_factory.mktemp("rec")
+    rrd = d / "roll.rrd"
+    proc = run_cli("fly", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--rerun", str(rrd),
+                   "--csv", str(d / "roll.csv"), "--every", "4")
+    return rrd, csv_rows((d / "roll.csv").read_text()), proc
+
+
+def test_recording_path_is_printed(roll):
+    rrd, _, proc = roll
+    assert f"recording: {rrd}" in proc.stdout and rrd.stat().st_size > 0
+
+
+def test_every_engine_series_equals_the_csv(roll):
+    rrd, rows, _ = roll
+    csv_at = {round(float(r["time_s"]), 6): r for r in rows}
+    names = {"n1": "n1", "n2": "n2", "thrust_lbf": "thrust-lbs", "fuel_flow_pph": "fuel-flow-pph",
+             "egt_degC": "egt-degC", "phase": "phase", "model": "model"}
+    assert set(names) == set(ENGINE_SERIES)
+    for i in range(4):
+        df = read_back(rrd, f"/engines/{i}/**")
+        times = seconds(df["sim_time"])
+        assert len(times) >= 890                         # 30 s at 30 Hz
+        matched = 0
+        for key, prop in names.items():
+            col = df[f"/engines/{i}/{key}:Scalars:scalars"]
+            for t, v in zip(times, col):
+                r = csv_at.get(round(t, 6))
+                if r is None or v is None:
+                    continue
+                assert float(v[0]) == pytest.approx(float(r[f"propulsion/engine[{i}]/{prop}"]),
+                                                    rel=1e-7, abs=1e-6)
+                matched += 1
+        assert matched >= 7 * 890
+
+
+def test_aircraft_and_frame_series_and_events(roll):
+    rrd, _, _ = roll
+    df = read_back(rrd, "/aircraft/**")
+    for key in ("altitude_ft", "cas_kt", "heading_deg", "yaw_rate_dps", "fuel_lbs"):
+        assert f"/aircraft/{key}:Scalars:scalars" in df.columns
+    assert "/frame/cost_us:Scalars:scalars" in read_back(rrd, "/frame/**").columns
+    ev = read_back(rrd, "/events")
+    texts = " ".join(str(v[0]) for v in ev["/events:TextLog:text"] if v is not None)
+    for i in range(4):
+        assert f"engine {i}: running at throttle 1.00" in texts
+
+
+def test_blueprint_is_stored(roll):
+    rrd, _, _ = roll
+    out = subprocess.run([str(ROOT / ".venv" / "bin" / "rerun"), "rrd", "print", "-v", str(rrd)],
+                         capture_output=True, text=True, timeout=60).stdout
+    assert "Blueprint" in out
+    # six engine-parameter views, the aircraft, events and frame-cost views
+    assert out.count("@ViewBlueprint:class_identifier") == 9
+
+
+def test_unwritable_recording_path_warns_and_flies(tmp_path):
+    proc = run_cli("fly", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--rerun",
+                   "/proc/no-such-dir/x.rrd")
+    assert "warning: recording to /proc/no-such-dir/x.rrd failed" in proc.stderr
+    assert "30.0 s flown" in proc.stdout and "recording:" not in proc.stdout
+
+
+def test_interrupted_flight_leaves_a_readable_recording(tmp_path):
+    rrd = tmp_path / "cut.rrd"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    proc = subprocess.Popen([sys.executable, "-m", "plugin", "fly",
+                             str(ROOT / "scripts" / "b747p_engine_out_hold.xml"), "--rerun",
+                             str(rrd)], cwd=ROOT, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while time.time() < deadline and (not rrd.exists() or rrd.stat().st_size < 200_000):
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "(interrupted)" in out
+    df = read_back(rrd, "/engines/0/**")
+    assert len(df) > 100
+
+
+def test_view_refuses_a_missing_file():
+    proc = run_cli("view", "/no/such/file.rrd", check=False)
+    assert proc.returncode == 2 and "no such recording" in proc.stderr
+
+
+def test_frame_cost_is_recorded_every_frame(roll):
+    rrd, _, _ = roll
+    df = read_back(rrd, "/frame/**")
+    assert df["/frame/cost_us:Scalars:scalars"].notna().sum() >= 3590     # 30 s at 120 Hz
