@@ -124,7 +124,7 @@ def test_trim_gives_hands_off_level_flight(tmp_path, ic, how):
                       '<run start="0" end="30.0" dt="0.008333333333333333"><event name="e">'
                       '<condition>simulation/sim-time-sec ge 0</condition>' + sets +
                       '</event></run></runscript>')
-    args = ["fly", str(script), "--csv", "-", "--quiet", "--every", "120"]
+    args = ["fly", "--no-rerun", str(script), "--csv", "-", "--quiet", "--every", "120"]
     rows = csv_rows(run_cli(*(args + (["--trim"] if how == "option" else []))).stdout)
     h = [float(r["position/h-sl-ft"]) for r in rows]
     vc = [float(r["velocities/vc-kts"]) for r in rows]
