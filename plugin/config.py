@@ -102,6 +102,14 @@ def open_section(path: Path) -> Section:
     return Section(path, load_toml(path))
 
 
+def open_named(folder: Path, files: Section, key: str) -> Section:
+    """The data file that key of a [files] table names, relative to the engine folder."""
+    path = folder / files.take_str(key)
+    if not path.is_file():
+        raise files.fail(key, f"file {path} not found")
+    return open_section(path)
+
+
 # ---------------------------------------------------------------- dataclass schemas
 # A dataclass declares its data keys with num()/nums()/text(); load() reads exactly those keys from a
 # Section (strictly: unknown keys are refused) and builds the instance. Fields without a spec must be

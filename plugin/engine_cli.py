@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 import csv
 import math
 import sys
@@ -48,7 +47,7 @@ def add_parser(sub) -> None:
                     help="from the first step starting at or after T - dt/2, set KEY (repeatable)")
     ap.add_argument("--every", type=int, default=1, help="write every Nth step")
     ap.add_argument("--csv", metavar="PATH|-", help="write the time history as CSV")
-    ap.set_defaults(func=main)
+    ap.set_defaults(func=guarded(run))
 
 
 @dataclass(frozen=True, slots=True)
@@ -154,12 +153,15 @@ def fmt(v) -> str:
     return f"{v:.9g}" if isinstance(v, float) else str(v)
 
 
-def main(args) -> int:
-    try:
-        return run(args)
-    except (UsageError, ConfigError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+def guarded(run):
+    """A command's main: bad input and bad data are one line on stderr and exit status 2."""
+    def main(args) -> int:
+        try:
+            return run(args)
+        except (UsageError, ConfigError) as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+    return main
 
 
 def run(args) -> int:

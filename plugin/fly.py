@@ -16,9 +16,9 @@ from pathlib import Path
 
 from .atmosphere import engine_face
 from .bridge import AIRCRAFT_OUTPUTS, ENGINE_OUTPUTS, Bridge, unknown_plugin_properties
-from .config import ConfigError, open_section
+from .config import open_section
 from .engines import REPO_ROOT, load_engine
-from .engine_cli import UsageError, fmt
+from .engine_cli import UsageError, fmt, guarded
 from .interfaces import EngineInputs
 
 AIRCRAFT_DIR = REPO_ROOT / "aircraft"
@@ -41,7 +41,7 @@ def add_parser(sub) -> None:
     ap.add_argument("--trim", action="store_true",
                     help="trim for level flight at the (airborne) initial condition")
     ap.add_argument("--quiet", action="store_true")
-    ap.set_defaults(func=main)
+    ap.set_defaults(func=guarded(run))
 
 
 @dataclass(frozen=True)
@@ -89,12 +89,6 @@ def read_script(script: Path) -> tuple[str, list[str]]:
     return use.get("aircraft"), names
 
 
-def main(args) -> int:
-    try:
-        return run(args)
-    except (UsageError, ConfigError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
 
 
 def run(args) -> int:

@@ -4,7 +4,6 @@ the envelope with mass/energy/power balance, real-time balance accuracy, slams, 
 from __future__ import annotations
 
 import itertools
-import math
 from dataclasses import replace
 
 import numpy as np

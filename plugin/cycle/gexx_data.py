@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..config import ConfigError, Section, load, open_section
+from ..config import ConfigError, Section, load, open_named
 from ..control.gexx import GexxControl
 from .burner import Burner
 from .compressor import CompressorMap
@@ -13,14 +13,6 @@ from .nozzle import Nozzle
 from .turbine import TurbineMap
 from .turbojet import GexxEngine, GexxParams, InputRanges, Time0Tables
 from .volume import Volume
-
-
-def _sub(folder: Path, files: Section, key: str) -> Section:
-    rel = files.take_str(key)
-    path = folder / rel
-    if not path.is_file():
-        raise files.fail(key, f"file {path} not found")
-    return open_section(path)
 
 
 def _ranges(s: Section) -> InputRanges:
@@ -42,11 +34,11 @@ def load_gexx(folder: Path, top: Section) -> GexxEngine:
     design_speed = top.take_float("design_speed_rpm", 1.0, 1e6)
     cgain = top.take_float("corrected_speed_gain", 1e-6, 10.0)
     files = top.section("files")
-    gas = GasModel.from_section(_sub(folder, files, "gas"))
-    comp = CompressorMap.from_section(_sub(folder, files, "compressor"))
-    turb = TurbineMap.from_section(_sub(folder, files, "turbine"))
-    ctrl = GexxControl.from_section(_sub(folder, files, "control"))
-    t0 = load(Time0Tables, _sub(folder, files, "time0"))
+    gas = GasModel.from_section(open_named(folder, files, "gas"))
+    comp = CompressorMap.from_section(open_named(folder, files, "compressor"))
+    turb = TurbineMap.from_section(open_named(folder, files, "turbine"))
+    ctrl = GexxControl.from_section(open_named(folder, files, "control"))
+    t0 = load(Time0Tables, open_named(folder, files, "time0"))
     files.finish()
     ranges = _ranges(top.section("inputs"))
     cf = top.section("compressor_flow")

@@ -512,10 +512,7 @@ class TurbofanEngine:
             raise ValueError(f"{self.p.name}: an engine at rest needs the sub-idle regimes, "
                              "which this model does not have yet")
         p = self.p
-        c = p.control
-        th2 = math.sqrt(inp.t2_degR / T_SL_DEGR)
         # unknowns: x (6), n1, n2, wf, hl_hpt, hl_lpt
-        del th2
         # continuation from the design point (sea-level static, take-off), where the solution is
         # known exactly, to the requested condition: each intermediate steady state is the next
         # one's starting point (a path in the operating condition, not a march in time)

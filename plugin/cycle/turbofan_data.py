@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..config import ConfigError, Section, load, num, nums, open_section
+from ..config import ConfigError, Section, load, num, nums, open_named
 from ..control.fadec import TurbofanControl
 from ..units import BTU_S_PER_HP, P_SL_PSIA, T_SL_DEGR, degC_to_degR
 from .compressor import CompressorMap
@@ -128,14 +128,6 @@ class MapDesign:
     reynolds_t2_gain: float = num(1e-6, 1)
 
 
-def _sub(folder: Path, files: Section, key: str) -> Section:
-    rel = files.take_str(key)
-    path = (folder / rel).resolve()
-    if not path.is_file():
-        raise files.fail(key, f"file {path} not found")
-    return open_section(path)
-
-
 def _turbine_pr(gas, h_in, t_in, far, eff, dh):
     """Pressure ratio at which the turbine delivers dh (bisection: monotone in PR)."""
     lo, hi = 1.0001, 40.0
@@ -210,11 +202,11 @@ def load_turbofan(folder: Path, top: Section) -> TurbofanEngine:
     native_dt = top.take_float("native_dt_s", 1e-4, 0.2)
     max_step = top.take_float("max_step_s", 1e-4, 0.2)
     files = top.section("files")
-    gas = GasModel.from_section(_sub(folder, files, "gas"))
-    fmap = CompressorMap.from_section(_sub(folder, files, "fan_map"))
-    cmap = CompressorMap.from_section(_sub(folder, files, "compressor_map"))
-    tmap = TurbineMap.from_section(_sub(folder, files, "turbine_map"))
-    control = TurbofanControl.from_section(_sub(folder, files, "control"))
+    gas = GasModel.from_section(open_named(folder, files, "gas"))
+    fmap = CompressorMap.from_section(open_named(folder, files, "fan_map"))
+    cmap = CompressorMap.from_section(open_named(folder, files, "compressor_map"))
+    tmap = TurbineMap.from_section(open_named(folder, files, "turbine_map"))
+    control = TurbofanControl.from_section(open_named(folder, files, "control"))
     files.finish()
     sec = top.section("design")
     d = load(Design, sec)
