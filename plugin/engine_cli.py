@@ -18,7 +18,8 @@ from .units import T_SL_DEGR, P_SL_PSIA, degR_to_degC
 COMMON_COLUMNS = ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct", "thrust_lbf",
                   "fuel_flow_pph", "egt_degR", "tsfc_lbm_lbf_h", "p2_psia", "t2_degR",
                   "pamb_psia")
-KEYS = ("pla", "throttle", "bleed", "offtake", "cutoff", "starter", "ignition")
+KEYS = ("pla", "throttle", "bleed", "offtake", "cutoff", "starter", "ignition", "start_air_psia")
+SWITCHES = ("cutoff", "starter", "ignition")
 
 
 class UsageError(Exception):
@@ -40,7 +41,8 @@ def add_parser(sub) -> None:
     ap.add_argument("--init", choices=("running", "off", "time0"), default="running",
                     help="running: balanced steady state at the first lever position; "
                          "time0: the seed's own one-pass TIME0 balance (GEXX, sea level); "
-                         "off: engine at rest")
+                         "off: engine at rest at the engine-face temperature, fuel lever at "
+                         "cutoff (keys starter, ignition, cutoff=0, start_air_psia start it)")
     ap.add_argument("--dt", type=float, help="engine step in s (default: the engine's native step)")
     ap.add_argument("--until", type=float, default=0.0, help="end time in s (default 0)")
     ap.add_argument("--at", nargs="+", action="append", default=[], metavar="T KEY=VALUE",
@@ -118,7 +120,9 @@ def apply(model, inp: EngineInputs, ev: Event) -> EngineInputs:
         return replace(inp, bleed_frac=ev.value)
     if ev.key == "offtake":
         return replace(inp, offtake_hp=ev.value)
-    return inp   # cutoff=0, starter=0 (checked up front), ignition: no effect while burning
+    if ev.key == "start_air_psia":
+        return replace(inp, start_air_psia=ev.value)
+    return replace(inp, **{ev.key: ev.value != 0.0})      # the switches
 
 
 def _warn_throttle(model, inp, ev):
@@ -176,20 +180,27 @@ def run(args) -> int:
         raise UsageError(f"--until {args.until}: must be between 0 and 1e6 s")
     if args.every < 1:
         raise UsageError(f"--every {args.every}: must be 1 or more")
-    if args.init == "off":
-        raise UsageError(f"--init off: {model.p.name} has no sub-idle regimes yet "
-                         "(an engine at rest needs start, windmill and rundown models)")
+    low_speed = hasattr(model, "low")          # the engine has its regimes below idle
+    if args.init == "off" and not low_speed:
+        raise UsageError(f"--init off: {model.p.name} has no low-speed data (lowspeed.toml): "
+                         "an engine at rest needs its start, windmill and rundown regimes")
     events = parse_events(args.at)
     for ev in events:
         if ev.key == "offtake" and not model.takes_offtake:
             raise UsageError(f"--at {ev.time_s:g} offtake: {model.p.name} has no shaft power "
                              "offtake input (its accessory load is fixed)")
-        if ev.key in ("cutoff", "starter") and ev.value != 0.0:
+        if ev.key in SWITCHES and ev.value not in (0.0, 1.0):
+            raise UsageError(f"--at {ev.time_s:g} {ev.key}={ev.value:g}: a switch is 0 or 1")
+        if ev.key == "start_air_psia" and not 0.0 <= ev.value <= 200.0:
+            raise UsageError(f"--at {ev.time_s:g} start_air_psia={ev.value:g}: the start-air "
+                             "duct pressure must be between 0 and 200 psia")
+        if ev.key in ("cutoff", "starter", "start_air_psia") and ev.value != 0.0 \
+                and not low_speed:
             raise UsageError(f"--at {ev.time_s:g} {ev.key}={ev.value:g}: {model.p.name} has no "
-                             "sub-idle regimes yet (start, shutdown and windmill come with the "
-                             "sub-idle models)")
+                             "low-speed data (lowspeed.toml): no start, shutdown or windmill")
     base, where = ambient_inputs(args, model)
-    inp = replace(base, lever=model.lever_default)
+    # at rest the fuel lever is at cutoff until an event opens it
+    inp = replace(base, lever=model.lever_default, cutoff=args.init == "off")
     # events at or before the first step's start set the initial condition
     pending = list(events)
     while pending and pending[0].time_s - dt / 2 <= 0.0:
@@ -204,7 +215,7 @@ def run(args) -> int:
                      "level it starts off balance (use --init running)")
             state, out = model.time0_state(inp)
         else:
-            state, out = model.initial_state(inp, running=True)
+            state, out = model.initial_state(inp, running=args.init != "off")
     except (RuntimeError, ValueError, ZeroDivisionError, OverflowError) as exc:
         raise UsageError(f"no steady state at this condition: {exc}") from None
 

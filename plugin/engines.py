@@ -38,9 +38,24 @@ def load_engine(name_or_path: str | Path, _seen: tuple[Path, ...] = ()):
         return _load_scaled(folder, top, _seen + (folder,))
     if kind == "turbofan":
         from .cycle.turbofan_data import load_turbofan
-        return load_turbofan(folder, top)
+        return _full_range(load_turbofan(folder, top), folder)
     from .cycle.gexx_data import load_gexx
-    return load_gexx(folder, top)
+    return _full_range(load_gexx(folder, top), folder)
+
+
+def _full_range(full, folder: Path):
+    """The engine through every regime when its folder has low-speed data (lowspeed.toml),
+    else the running engine alone (idle and above)."""
+    if not (folder / "lowspeed.toml").is_file():
+        return full
+    from .cycle.fullrange import wrap
+    try:
+        return wrap(full, folder)
+    except (RuntimeError, ValueError, ZeroDivisionError) as exc:
+        if isinstance(exc, ConfigError):
+            raise
+        raise ConfigError(f"{folder / 'lowspeed.toml'}: the low-speed model cannot be anchored "
+                          f"on this engine's ground idle: {exc}") from None
 
 
 def _load_scaled(folder: Path, top: Section, seen: tuple[Path, ...]):
@@ -56,5 +71,10 @@ def _load_scaled(folder: Path, top: Section, seen: tuple[Path, ...]):
     f = top.take_float("rated_thrust_lbf", 1.0, 1e6) if has_f else None
     mass_exp = top.take_float("mass_exponent", 0.0, 3.0) if top.has("mass_exponent") else 1.5
     top.finish()
+    from .cycle.fullrange import FullRangeEngine
+    if isinstance(base, FullRangeEngine):       # scale the running engine, re-anchor its low speeds
+        full = scale_engine(base.full, name=name, flow_factor=k, rated_thrust_lbf=f,
+                            mass_exponent=mass_exp, base_name=str(base_ref))
+        return FullRangeEngine(full, base.data, base.ad)
     return scale_engine(base, name=name, flow_factor=k, rated_thrust_lbf=f,
                         mass_exponent=mass_exp, base_name=str(base_ref))

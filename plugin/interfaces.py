@@ -13,6 +13,9 @@ class EngineInputs:
     p2_psia, t2_degR: engine-face total pressure and temperature; pamb_psia: nozzle back pressure.
     v0_ft_s: flight speed (ram drag). bleed_frac: customer bleed as a fraction of compressor flow.
     offtake_hp: shaft power taken from the (HP) spool for accessories (generators, pumps).
+    starter, ignition: switches (starter: open the start valve; it closes by itself at cut-out).
+    cutoff: fuel lever at cutoff (no fuel). start_air_psia: start-air duct pressure (APU, ground
+    cart or cross-bleed); None: the start system's normal supply.
     """
 
     lever: float
@@ -22,6 +25,10 @@ class EngineInputs:
     v0_ft_s: float = 0.0
     bleed_frac: float = 0.0
     offtake_hp: float = 0.0
+    starter: bool = False
+    ignition: bool = False
+    cutoff: bool = False
+    start_air_psia: float | None = None
 
 
 def limit(msgs: list[str], name: str, v: float, lo: float, hi: float, unit: str = "") -> float:

@@ -91,8 +91,9 @@ def test_missing_file_named(tmp_path):
     (["engine", "gexx", "--alt-ft", "1000", "--p2-psia", "14"], "not both"),
     (["engine", "gexx", "--alt-ft", "200000"], "outside the standard atmosphere"),
     (["engine", "gexx", "--model", "tf"], "not available yet"),
-    (["engine", "gexx", "--init", "off"], "no sub-idle regimes yet"),
-    (["engine", "gexx", "--at", "1", "cutoff=1"], "no sub-idle regimes yet"),
+    (["engine", "gexx", "--at", "1", "starter=2"], "a switch is 0 or 1"),
+    (["engine", "gexx", "--at", "1", "start_air_psia=500"], "between 0 and 200 psia"),
+    (["engine", "gexx", "--at", "1", "ignition=yes"], "not a number"),
     (["engine", "gexx", "--model", "piston"], "invalid choice"),
     (["engine", "gexx", "--until", "ten"], "invalid float value"),
 ])

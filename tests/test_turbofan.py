@@ -20,7 +20,7 @@ RATED_LBF = 58000.0
 
 @pytest.fixture(scope="module")
 def fan():
-    return load_engine("cf6-class")
+    return load_engine("cf6-class").full      # the running engine itself: its balance internals
 
 
 def at(model, alt, mach, thr, disa=0.0, bleed=0.0, offtake=0.0):

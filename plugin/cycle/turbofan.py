@@ -174,6 +174,8 @@ class TurbofanOutputs(NamedTuple):
     passes: int
     off_map: bool
     energy_error: float           # (energy in - out) / fuel heat released, see evaluate()
+    starter_engaged: bool = False
+    lit: bool = True
 
     @property
     def egt_degR(self) -> float:
@@ -244,10 +246,12 @@ class TurbofanEngine:
 
     # ----------------------------------------------------------------- cycle
     def evaluate(self, x, n1: float, n2: float, wf_pph: float, tm: float, hl_h: float,
-                 hl_l: float, idx_h, idx_l, inp: EngineInputs, steady: bool = False) -> _Eval:
+                 hl_l: float, idx_h, idx_l, inp: EngineInputs, steady: bool = False,
+                 stations: dict | None = None) -> _Eval:
         """The cycle at balance independents x, speeds, fuel flow and lagged quantities: the six
         continuity errors, derivatives, next lagged values and the outputs. steady: heat soak off
-        (metal at the mean gas temperature), turbine curves bisected, not stepped."""
+        (metal at the mean gas temperature), turbine curves bisected, not stepped. stations: a
+        dict that receives every station value (for the low-speed model's anchor)."""
         p = self.p
         gas = p.gas
         gh_f, bpr, gh_b, gh_c, pr_h, pr_l = x
@@ -363,6 +367,8 @@ class TurbofanEngine:
             w2 * v0 / G_LBM_FT_PER_LBF_S2, bleed, w7, w17, pw_fan, pw_boost, pw_hpc, pw_hpt,
             pw_lpt, offtake, par_lp, par_hp, pr_f, pr_c, pr_h, pr_l,
             max(abs(e) for e in err), 0, off_map, energy_error)
+        if stations is not None:
+            stations.update(locals())
         return _Eval(err, out, n1dot, n2dot, qpc, hl_h_new, hl_l_new, idx_h, idx_l, t_mean)
 
     # ----------------------------------------------------------------- balance

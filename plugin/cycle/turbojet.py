@@ -159,6 +159,8 @@ class GexxOutputs(NamedTuple):
     ram_drag_lbf: float
     thrust_lbf: float
     off_map: bool
+    starter_engaged: bool = False
+    lit: bool = True
 
     @property
     def egt_degR(self) -> float:

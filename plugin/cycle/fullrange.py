@@ -1,0 +1,700 @@
+"""One engine through every regime: at rest, cranking, light-off, start, running, windmilling,
+running down and relighting.
+
+The running engine (idle and above) is the full aerothermo model (GEXX or the turbofan); below idle
+the low-speed gas path of ``subidle.py`` takes over, anchored on the full model's own ground-idle
+steady state. Both share the physical states that cross the hand-over: spool speeds, burner metal
+temperature, fuel flow. Every change of regime, phase, flame and starter engagement is decided in
+one method, ``_transitions``; the outputs the cockpit sees (thrust, EGT) are blended across a
+hand-over so that nothing jumps.
+
+Phases (code = position, also the JSBSim property ``propulsion/engine[i]/phase``):
+  0 off       at rest (N2 below 1 %), no flame, no starter
+  1 crank     starter engaged, no flame (dry or wet motoring)
+  2 lightoff  fuel and ignition on, flame not (yet) established
+  3 start     flame established, below idle (low-speed model): start or relight acceleration
+  4 run       idle and above (full model)
+  5 windmill  no flame, no starter, rotors driven by the ram air stream (P2/Pamb above 1.02)
+  6 rundown   no flame, no starter, spinning down without ram air
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import NamedTuple
+
+from ..config import Section, load, num, nums, open_section
+from ..interfaces import EngineInputs
+from ..tables import fct
+from ..units import BTU_S_PER_HP, P_SL_PSIA, S_PER_H, T_SL_DEGR, degC_to_degR
+from .subidle import (BurnerChar, CompressorChar, NozzleChar, SubIdleModel, SubIdleParams,
+                      TurbineChar, RAD_S_PER_RPM, starter_power_btu_s)
+from ..units import J_FT_LBF_PER_BTU
+
+PHASES = ("off", "crank", "lightoff", "start", "run", "windmill", "rundown")
+PHASE_CODES = {name: i for i, name in enumerate(PHASES)}
+LOW, FULL = 0, 1
+RAM_RATIO_WINDMILL = 1.02        # P2/Pamb above which a dead engine is windmilling (about M0.17)
+
+
+# ------------------------------------------------------------------------------------ data
+@dataclass(frozen=True, slots=True)
+class CharData:
+    euler_slope: float = num(0.0, 5.0)
+    loss_curvature: float = num(0.0, 50.0)
+
+
+@dataclass(frozen=True, slots=True)
+class BurnerLimits:
+    eta_ref: float = num(0.5, 0.9999)
+    far_lightoff_lean: float = num(0.0, 0.2)
+    far_lightoff_rich: float = num(0.0, 0.5)
+    far_blowout_lean: float = num(0.0, 0.2)
+    far_blowout_rich: float = num(0.0, 0.5)
+    theta_lightoff_min: float = num(0.0, 10.0)
+    theta_blowout_min: float = num(0.0, 10.0)
+    lightoff_delay_s: float = num(0.0, 30.0)
+
+
+@dataclass(frozen=True, slots=True)
+class ShaftData:
+    hp_friction_lbf_ft: float = num(0.0, 1e5)
+    lp_friction_lbf_ft: float = num(0.0, 1e5)
+    friction_speed_pct: float = num(0.01, 50.0)
+    speed_floor_pct: float = num(0.01, 5.0)
+    offtake_online_pct_of_idle: tuple[float, ...] = nums(2, lo=0.0, hi=150.0)
+
+
+@dataclass(frozen=True, slots=True)
+class StarterData:
+    stall_torque_lbf_ft: float = num(0.0, 1e5)
+    free_speed_pct: float = num(1.0, 150.0)
+    ref_supply_psia: float = num(1.0, 200.0)
+    normal_supply_psia: float = num(1.0, 200.0)
+    cutout_pct: float = num(1.0, 100.0)
+
+
+@dataclass(frozen=True, slots=True)
+class StartFuel:
+    ru_n2c0_pct: float = num(0.0, 100.0)
+    ru_dn2c_pct: float = num(0.1, 100.0)
+    ru_start: tuple[float, ...] = nums(min_len=2, lo=0.0, hi=1000.0)
+    wf_min_pph: float = num(0.0, 1e5)
+    governor_gain: float = num(0.0, 1000.0)
+
+
+@dataclass(frozen=True, slots=True)
+class Handover:
+    up_frac_of_idle: float = num(0.5, 1.0)
+    down_frac_of_idle: float = num(0.3, 1.0)
+    blend_tau_s: float = num(0.0, 10.0)
+
+
+@dataclass(frozen=True, slots=True)
+class LowSpeedData:
+    hpc: CharData
+    fan: CharData | None
+    booster: CharData | None
+    burner: BurnerLimits
+    shafts: ShaftData
+    starter: StarterData
+    start_fuel: StartFuel
+    handover: Handover
+    start_egt_limit_degR: float
+
+
+def load_lowspeed(path: Path, turbofan: bool) -> LowSpeedData:
+    top = open_section(path)
+    ch = top.section("characteristics")
+    hpc = load(CharData, ch.section("hpc"))
+    fan = load(CharData, ch.section("fan")) if turbofan else None
+    booster = load(CharData, ch.section("booster")) if turbofan else None
+    ch.finish()
+    bl = load(BurnerLimits, top.section("burner"))
+    if not bl.far_blowout_lean <= bl.far_lightoff_lean < bl.far_lightoff_rich \
+            <= bl.far_blowout_rich:
+        raise top.fail("burner", "needs far_blowout_lean <= far_lightoff_lean < far_lightoff_rich"
+                       " <= far_blowout_rich (a flame holds where it can be lit)")
+    st = load(StarterData, top.section("starter"))
+    lim = top.section("limits")
+    egt = lim.take_float("start_egt_limit_degC", 100.0, 2000.0)
+    lim.finish()
+    data = LowSpeedData(hpc, fan, booster, bl, load(ShaftData, top.section("shafts")), st,
+                        load(StartFuel, top.section("start_fuel")),
+                        load(Handover, top.section("handover")), degC_to_degR(egt))
+    top.finish()
+    return data
+
+
+# ------------------------------------------------------------------------------------ state
+class FullRangeState(NamedTuple):
+    regime: int                 # LOW or FULL
+    full: object                # full model's state (FULL), else None
+    x: tuple                    # low-speed gas-path unknowns
+    n1_rpm: float
+    n2_rpm: float
+    n1dot_rpm_s: float
+    n2dot_rpm_s: float
+    tm_burner_degR: float
+    qpc_btu_s: float
+    lit: bool
+    starter_engaged: bool
+    cutout_latched: bool        # the starter cut out: it re-arms when its switch is released
+    ignite_s: float             # how long the light-off conditions have held
+    wf_pph: float
+    p3_psia: float
+    w36_lbm_s: float
+    theta_rel: float
+    blend: tuple                # (thrust offset lbf, EGT offset degR, age s) or () when none
+    blend_from: tuple           # outputs of the other model at a hand-over, waiting to be blended
+    retry_s: float              # time until a failed hand-up is tried again
+    last_out: object = None
+
+
+# ------------------------------------------------------------------------------------ engine
+class FullRangeEngine:
+    """The full-envelope engine model: a full aerothermo model above idle, the low-speed model
+    below, one set of transitions. Satisfies the engine-model interface."""
+
+    def __init__(self, full, data: LowSpeedData, adapter) -> None:
+        self.full = full
+        self.data = data
+        self.ad = adapter
+        self.p = full.p
+        self.kind = full.kind
+        self.spools = full.spools
+        self.takes_offtake = full.takes_offtake
+        self.extra_columns = tuple(full.extra_columns) + ("starter_engaged", "lit")
+        scaling = getattr(full.p, "scaling", None)
+        mf = getattr(scaling, "mass_factor", 1.0)
+        # a flow-scaled engine: starter and friction torques scale with its loads (flow), metal
+        # heat capacity and inertia with its mass (plugin/scaling.py)
+        self.load_factor = getattr(scaling, "flow_factor", 1.0)
+        self.low_params, self.anchor = adapter.anchor(full, data, mf)
+        self.low = SubIdleModel(self.low_params)
+        self.n1_design_rpm, self.n2_design_rpm = adapter.design_speeds(full)
+        if data.starter.cutout_pct >= 100.0 * self.anchor["n2_idle_rpm"] / self.n2_design_rpm:
+            raise ValueError(f"{full.p.name}: starter cut-out {data.starter.cutout_pct} % is not "
+                             "below ground idle")
+
+    # ------------------------------------------------------------- the interface of the full model
+    lever_default = property(lambda self: self.full.lever_default)
+    lever_range = property(lambda self: self.full.lever_range)
+
+    def lever_from_throttle(self, t):
+        return self.full.lever_from_throttle(t)
+
+    def throttle_from_lever(self, lever):
+        return self.full.throttle_from_lever(lever)
+
+    def clamp_inputs(self, inp: EngineInputs):
+        out, msgs = self.full.clamp_inputs(inp)
+        sa = inp.start_air_psia
+        if sa is not None and not (0.0 <= sa <= 200.0):
+            msgs.append(f"start_air_psia = {sa:g} is outside 0..200 psia; set to "
+                        f"{min(max(sa, 0.0), 200.0):g}")
+            sa = min(max(sa, 0.0), 200.0)
+        return replace(out, starter=inp.starter, ignition=inp.ignition, cutoff=inp.cutoff,
+                       start_air_psia=sa), msgs
+
+    @property
+    def time0_state(self):
+        """The seed's TIME0 balance where the full model has one (GEXX)."""
+        if not hasattr(self.full, "time0_state"):
+            raise AttributeError("time0_state")
+        return self._time0_state
+
+    def _time0_state(self, inp: EngineInputs):
+        s, out = self.full.time0_state(inp)
+        return self._wrap_full(s, out), out
+
+    # ------------------------------------------------------------- initial states
+    def initial_state(self, inp: EngineInputs, *, running: bool = True, **kw):
+        if running:
+            s, out = self.full.initial_state(inp, **kw)
+            return self._wrap_full(s, out), out
+        return self._at_rest(inp)
+
+    def _wrap_full(self, s, out) -> FullRangeState:
+        n1, n2 = self.ad.speeds(s)
+        return FullRangeState(FULL, s, tuple(self.ad.x_from_full(self, out, inp=None)), n1, n2,
+                              0.0, 0.0, self.ad.metal(s), 0.0, True, False, False, 0.0,
+                              out.wf_pph, out.p3_psia, 0.0, 1.0, (), (), 0.0, out)
+
+    def _at_rest(self, inp: EngineInputs):
+        """Engine at rest, soaked at the engine-face temperature, no flame, fuel off."""
+        x = self._x_rest(inp)
+        s = FullRangeState(LOW, None, tuple(x), 0.0, 0.0, 0.0, 0.0, inp.t2_degR, 0.0, False,
+                           False, False, 0.0, 0.0, inp.p2_psia, 0.0, 0.0, (), (), 0.0)
+        return self._low_step(s, inp, 0.0)
+
+    def _x_rest(self, inp: EngineInputs):
+        pr = inp.p2_psia / inp.pamb_psia
+        if self.low_params.turbofan:
+            return [0.0, 0.0, pr, pr]
+        return [0.0, pr]
+
+    # ------------------------------------------------------------- step
+    def step(self, s: FullRangeState, inp: EngineInputs, dt_s: float):
+        if s.regime == FULL:
+            if self._transitions_full(s, inp):
+                return self._low_step(self._to_low(s, inp), inp, dt_s)
+            fs, out = self.full.step(s.full, inp, dt_s)
+            n1, n2 = self.ad.speeds(fs)
+            blend, out = self._blend(s, out, dt_s)
+            new = s._replace(full=fs, n1_rpm=n1, n2_rpm=n2, wf_pph=out.wf_pph,
+                             p3_psia=out.p3_psia, tm_burner_degR=self.ad.metal(fs), blend=blend,
+                             blend_from=(), last_out=out)
+            return new, out
+        return self._low_step(s, inp, dt_s)
+
+    def _transitions_full(self, s: FullRangeState, inp: EngineInputs) -> bool:
+        """Whether the running engine leaves the full model this step (fuel cut off, or below the
+        speed the full model is used at)."""
+        if inp.cutoff:
+            return True
+        n2_idle = self.ad.idle_n2_rpm(self, inp)
+        return s.n2_rpm < self.data.handover.down_frac_of_idle * n2_idle
+
+    def _to_low(self, s: FullRangeState, inp: EngineInputs) -> FullRangeState:
+        out = s.last_out
+        x = self.ad.x_from_full(self, out, inp)
+        lit = not inp.cutoff
+        return s._replace(regime=LOW, full=None, x=tuple(x), n1dot_rpm_s=self.ad.n1dot(out),
+                          n2dot_rpm_s=self.ad.n2dot(out), qpc_btu_s=0.0, lit=lit,
+                          starter_engaged=False, cutout_latched=bool(inp.starter), ignite_s=0.0,
+                          w36_lbm_s=self.ad.w36(self, out, inp), theta_rel=1.0,
+                          blend=(), blend_from=(out.thrust_lbf, out.egt_degR))
+
+    def _blend(self, s: FullRangeState, out, dt_s: float):
+        """Outputs of the model now in use, with the difference to the other model's last outputs
+        at the hand-over decaying over blend_tau_s."""
+        tau = self.data.handover.blend_tau_s
+        if s.blend_from:
+            blend = (s.blend_from[0] - out.thrust_lbf, s.blend_from[1] - out.egt_degR, 0.0)
+        elif s.blend:
+            blend = (s.blend[0], s.blend[1], s.blend[2] + dt_s)
+        else:
+            return (), out
+        f = math.exp(-blend[2] / tau) if tau > 0.0 else 0.0
+        if f < 1e-4:
+            return (), out
+        return blend, self.ad.offset(out, blend[0] * f, blend[1] * f)
+
+    # ------------------------------------------------------------- the low-speed regime
+    def _low_step(self, s: FullRangeState, inp: EngineInputs, dt_s: float):
+        d = self.data
+        lp = self.low_params
+        n2 = max(0.0, s.n2_rpm + s.n2dot_rpm_s * dt_s)
+        n1 = max(0.0, s.n1_rpm + s.n1dot_rpm_s * dt_s) if lp.turbofan else n2
+        tm = s.tm_burner_degR + s.qpc_btu_s * dt_s / lp.burner.metal_capacity_btu_degR
+        wf = self._start_fuel(s, inp, n2)
+        engaged, latched, lit, ignite_s = self._transitions(s, inp, n2, wf, dt_s)
+        supply = d.starter.normal_supply_psia if inp.start_air_psia is None else inp.start_air_psia
+        floor = lp.speed_floor_rpm
+        st_pw = starter_power_btu_s(d.starter.stall_torque_lbf_ft * self.load_factor,
+                                    d.starter.free_speed_pct / 100.0 * self.n2_design_rpm, supply,
+                                    d.starter.ref_supply_psia, inp.pamb_psia, n2, floor) \
+            if engaged else 0.0
+        offtake = inp.offtake_hp * BTU_S_PER_HP * self._offtake_online(inp, n2)
+        n1e, n2e = max(n1, floor), max(n2, floor)
+        # the inlet's total-pressure loss grows with the flow squared (the input P2 carries it at
+        # the running engine's flow; at rest there is none, and P2 is the free-stream total)
+        rec = self.p.inlet_recovery
+        w_rel = min(max(s.x[0], 0.0), 1.0)
+        inp_gas = inp if rec >= 1.0 else replace(
+            inp, p2_psia=inp.p2_psia / rec * (1.0 - (1.0 - rec) * w_rel * w_rel))
+        x, r, ok = self.low.solve(s.x, n1e, n2e, wf / S_PER_H, lit, tm, inp_gas, offtake, st_pw)
+        n1dot, n2dot = self.low.derivatives(r, n1e, n2e)
+        if n2 <= 0.0 and n2dot < 0.0:
+            n2dot = 0.0
+        if n1 <= 0.0 and n1dot < 0.0:
+            n1dot = 0.0
+        if not lp.turbofan:
+            n1dot = n2dot
+        phase = self._phase(LOW, lit, engaged, wf, inp, n2)
+        out = self.ad.outputs(self, r, inp, phase, n1, n2, n1dot, n2dot, wf, engaged, lit,
+                              not ok)
+        new = s._replace(x=tuple(x), n1_rpm=n1, n2_rpm=n2, n1dot_rpm_s=n1dot, n2dot_rpm_s=n2dot,
+                         tm_burner_degR=tm, qpc_btu_s=r.qpc, lit=lit, starter_engaged=engaged,
+                         cutout_latched=latched, ignite_s=ignite_s, wf_pph=wf, p3_psia=r.p3,
+                         w36_lbm_s=r.w36, theta_rel=r.theta_rel,
+                         retry_s=max(0.0, s.retry_s - dt_s))
+        blend, out = self._blend(s, out, dt_s)
+        new = new._replace(blend=blend, blend_from=(), last_out=out)
+        if lit and not inp.cutoff and new.retry_s <= 0.0 \
+                and n2 >= d.handover.up_frac_of_idle * self.ad.idle_n2_rpm(self, inp):
+            new = self._to_full(new, inp, out)
+        return new, out
+
+    def _to_full(self, s: FullRangeState, inp: EngineInputs, out) -> FullRangeState:
+        """Hand the lit engine near idle to the full model: its steady idle at this flight
+        condition with the speeds, metal temperature and fuel flow of now."""
+        try:
+            fs = self.ad.full_state(self, inp, s)
+        except (RuntimeError, ValueError, ZeroDivisionError, OverflowError):
+            return s._replace(retry_s=2.0)       # not balanced here yet: stay low, try again later
+        return s._replace(regime=FULL, full=fs, blend=(),
+                          blend_from=(out.thrust_lbf, out.egt_degR))
+
+    def _offtake_online(self, inp: EngineInputs, n2: float) -> float:
+        lo, hi = self.data.shafts.offtake_online_pct_of_idle
+        f = (100.0 * n2 / self.anchor["n2_idle_rpm"] - lo) / max(hi - lo, 1e-9)
+        return 0.0 if f <= 0.0 else 1.0 if f >= 1.0 else f
+
+    def _start_fuel(self, s: FullRangeState, inp: EngineInputs, n2: float) -> float:
+        """The EEC's start fuel below idle: Wf/P3 against corrected N2, limited by the idle
+        governor; nothing with the fuel lever at cutoff."""
+        if inp.cutoff:
+            return 0.0
+        f = self.data.start_fuel
+        th = inp.t2_degR / T_SL_DEGR
+        n2c = 100.0 * n2 / self.n2_design_rpm / math.sqrt(th)
+        wf = fct(n2c, f.ru_n2c0_pct, f.ru_dn2c_pct, f.ru_start) * s.p3_psia
+        n_idle = self.ad.idle_n2_rpm(self, inp)
+        gov = self.anchor["wf_idle_pph"] * (inp.p2_psia / P_SL_PSIA) * math.sqrt(th) \
+            * (1.0 + f.governor_gain * (n_idle - n2) / n_idle)
+        if gov < wf:
+            wf = gov
+        return wf if wf > f.wf_min_pph else f.wf_min_pph
+
+    def _transitions(self, s: FullRangeState, inp: EngineInputs, n2: float, wf: float,
+                     dt_s: float):
+        """Starter engagement and cut-out, light-off and blow-out. Returns (starter engaged,
+        cut-out latched, lit, light-off timer)."""
+        d = self.data
+        latched = s.cutout_latched and bool(inp.starter)
+        engaged = bool(inp.starter) and not latched
+        if engaged and 100.0 * n2 / self.n2_design_rpm >= d.starter.cutout_pct:
+            engaged, latched = False, True        # the start valve closes by itself
+        b = d.burner
+        far = wf / S_PER_H / s.w36_lbm_s if s.w36_lbm_s > 1e-6 else (math.inf if wf > 0 else 0.0)
+        lit, ignite_s = s.lit, s.ignite_s
+        if lit:
+            if wf <= 0.0 or far < b.far_blowout_lean or far > b.far_blowout_rich \
+                    or s.theta_rel < b.theta_blowout_min:
+                lit, ignite_s = False, 0.0
+        elif inp.ignition and wf > 0.0 and b.far_lightoff_lean <= far <= b.far_lightoff_rich \
+                and s.theta_rel >= b.theta_lightoff_min:
+            ignite_s += dt_s
+            if ignite_s >= b.lightoff_delay_s:
+                lit = True
+        else:
+            ignite_s = 0.0
+        return engaged, latched, lit, ignite_s
+
+    @staticmethod
+    def _phase(regime: int, lit: bool, engaged: bool, wf: float, inp: EngineInputs,
+               n2: float) -> str:
+        if regime == FULL:
+            return "run"
+        if lit:
+            return "start"
+        if wf > 0.0 and inp.ignition:
+            return "lightoff"
+        if engaged:
+            return "crank"
+        if inp.p2_psia / inp.pamb_psia > RAM_RATIO_WINDMILL:
+            return "windmill"
+        return "off" if n2 < 1e-6 else "rundown"
+
+
+# ------------------------------------------------------------------------------------ adapters
+def _loads_less_friction(a2, a3, n_ref, friction_lbf_ft, friction_speed_rpm, what):
+    """Accessory/parasitic power coefficients with the friction torque's share at the anchor taken
+    out, so that their sum is the full model's load there."""
+    pw_f = friction_lbf_ft * math.tanh(n_ref / friction_speed_rpm) * n_ref * RAD_S_PER_RPM \
+        / J_FT_LBF_PER_BTU
+    a2_new = a2 - pw_f / (n_ref * n_ref)
+    if a2_new < 0.0:
+        raise ValueError(f"{what} friction torque exceeds the full model's whole parasitic load "
+                         "at idle")
+    return a2_new, a3
+
+
+class GexxAdapter:
+    """What the full-range engine needs to know about the GEXX model."""
+
+    @staticmethod
+    def design_speeds(full):
+        return full.p.design_speed_rpm, full.p.design_speed_rpm
+
+    @staticmethod
+    def anchor(full, data: LowSpeedData, mf: float):
+        p = full.p
+        gas = p.gas
+        k = p.scaling.flow_factor
+        p2 = P_SL_PSIA * p.inlet_recovery
+        inp = EngineInputs(p.ranges.pla_min, p2, T_SL_DEGR, P_SL_PSIA, 0.0)
+        s, o = full.initial_state(inp)
+        n, w2, t2 = o.n_rpm, o.w2_lbm_s, T_SL_DEGR
+        p3, t3 = o.p3_psia, o.t3_degR
+        c1, c2 = p.cool_chargeable_frac, p.cool_nonchargeable_frac
+        w36 = w2 * (1.0 - c1 - c2)
+        wf = o.wf_pph / S_PER_H
+        p4 = p3 - p.burner.pressure_loss_coeff / (k * k) * w36 * w36 * t3 / p3
+        w4 = w36 + wf
+        w41 = w4 + c1 * w2
+        far41 = wf / (w41 - wf)
+        h41 = gas.h_products(o.t41_degR, far41)
+        t5p = gas.t_products(h41 - o.pw_turbine_btu_s / w41, far41, gas.t_from_hj_turbine_exit)
+        cp_t = o.pw_turbine_btu_s / (w41 * (o.t41_degR - t5p))
+        hpc = CompressorChar.anchored(w2, n, p2, t2, p3, t3, o.pw_compressor_btu_s,
+                                      data.hpc.euler_slope, data.hpc.loss_curvature)
+        cp_c = hpc.cp
+        t4 = o.t4_degR
+        t41 = (w4 * cp_t * t4 + c1 * w2 * cp_c * t3) / (w4 * cp_t + c1 * w2 * cp_c)
+        t_out = t41 - o.pw_turbine_btu_s / (w41 * cp_t)
+        turb = TurbineChar.anchored(w41, n, p4, t41, o.p5_psia, t_out, o.pw_turbine_btu_s)
+        w5 = w41 + c2 * w2
+        t5 = (w41 * cp_t * t_out + c2 * w2 * cp_c * t3) / (w41 * cp_t + c2 * w2 * cp_c)
+        p5 = o.p5_psia
+        p7 = o.p7_psia
+        q5 = w5 * math.sqrt(t5) / p5
+        k_ex = (1.0 - p7 / p5) / (q5 * q5)
+        noz = NozzleChar.anchored(w5, t5, p7, P_SL_PSIA, p.nozzle.thrust_coeff,
+                                  gas.gamma_of_h(s.h7_btu_lbm))
+        q3 = w36 * math.sqrt(t3) / p3
+        eta = data.burner.eta_ref
+        burner = BurnerChar(cp_t * (t4 - t3) * w4 / (wf * eta), eta,
+                            p3 ** 1.75 * math.exp(t3 / 300.0) / w36, (1.0 - p4 / p3) / (q3 * q3),
+                            cp_t, p.burner.soak_h_gain,
+                            mf / p.burner.soak_metal_gain)
+        sh = data.shafts
+        fs = sh.friction_speed_pct / 100.0 * p.design_speed_rpm
+        hp_load = _loads_less_friction(k * p.accessory_scale * p.accessory_c2,
+                                       k * p.accessory_scale * p.accessory_c3, n,
+                                       sh.hp_friction_lbf_ft * k, fs, p.name + ": HP")
+        params = SubIdleParams(
+            turbofan=False, n_lp_ref=n, n_hp_ref=n, w2_ref=w2, w21_ref=w2, fan_bypass=None,
+            fan_hub=None, booster=None, hpc=hpc, hpt=turb, lpt=None, core_nozzle=noz,
+            bypass_nozzle=None, k_hub_duct=0.0, k_booster_duct=0.0, k_interturbine_duct=0.0,
+            k_exhaust_duct=k_ex, k_bypass_duct=0.0, burner=burner, cool1_frac=c1, cool2_frac=c2,
+            lp_inertia_slug_ft2=p.inertia_slug_ft2 * mf, hp_inertia_slug_ft2=p.inertia_slug_ft2 * mf,
+            lp_load=(0.0, 0.0), hp_load=hp_load, lp_friction_lbf_ft=0.0,
+            hp_friction_lbf_ft=sh.hp_friction_lbf_ft * k, friction_speed_rpm=fs,
+            speed_floor_rpm=sh.speed_floor_pct / 100.0 * p.design_speed_rpm)
+        anchor = dict(n2_idle_rpm=n, wf_idle_pph=o.wf_pph, a8_in2=s.a8_in2, state=s, out=o)
+        return params, anchor
+
+    @staticmethod
+    def idle_n2_rpm(eng, inp: EngineInputs) -> float:
+        p = eng.full.p
+        return p.ranges.pla_min * math.sqrt(inp.t2_degR) / p.corrected_speed_gain
+
+    @staticmethod
+    def speeds(s):
+        return s.n_rpm, s.n_rpm
+
+    @staticmethod
+    def metal(s):
+        return s.tm_burner_degR
+
+    @staticmethod
+    def n1dot(out):
+        return out.ndot_rpm_s
+
+    n2dot = n1dot
+
+    @staticmethod
+    def w36(eng, out, inp):
+        p = eng.full.p
+        return out.w2_lbm_s * (1.0 - p.cool_chargeable_frac - p.cool_nonchargeable_frac
+                               - inp.bleed_frac)
+
+    @staticmethod
+    def x_from_full(eng, out, inp):
+        lp = eng.low_params
+        return [out.w2_lbm_s / lp.w2_ref, out.p5_psia / (inp.pamb_psia if inp else P_SL_PSIA)]
+
+    @staticmethod
+    def full_state(eng, inp: EngineInputs, s: FullRangeState):
+        full = eng.full
+        lo = full.p.ranges.pla_min
+        fs, _ = full.initial_state(replace(inp, lever=lo))
+        c = full.p.control
+        wf = min(max(s.wf_pph, c.fuel_min_pph), c.fuel_max_pph)
+        # the control measures what the engine has now (P3/P2, speed rate), not the idle values
+        return fs._replace(n_rpm=s.n2_rpm, ndot_rpm_s=s.n2dot_rpm_s,
+                           tm_burner_degR=s.tm_burner_degR, qpc_btu_s=s.qpc_btu_s, wf_pph=wf,
+                           p3q2=s.p3_psia / inp.p2_psia)
+
+    @staticmethod
+    def offset(out, d_thrust, d_egt):
+        return out._replace(thrust_lbf=out.thrust_lbf + d_thrust, t5_degR=out.t5_degR + d_egt)
+
+    @staticmethod
+    def outputs(eng, r, inp, phase, n1, n2, n1dot, n2dot, wf_pph, engaged, lit, off_map):
+        from .turbojet import GexxOutputs
+        p = eng.full.p
+        pnrm = n2 * p.corrected_speed_gain / math.sqrt(inp.t2_degR)
+        fg = r.fg_core
+        return GexxOutputs(
+            lever=inp.lever, phase=phase, n_rpm=n2, n_pct=100.0 * n2 / p.design_speed_rpm,
+            ndot_rpm_s=n2dot, pnrm_pct=pnrm, p3q2=r.p3 / inp.p2_psia, wf_pph=wf_pph,
+            a8_in2=eng.anchor["a8_in2"], vsv_deg=p.compressor.vsv.nominal_deg(pnrm),
+            w2_lbm_s=r.w2, p3_psia=r.p3, t3_degR=r.t3, t4_degR=r.t4, t41_degR=r.t41,
+            p5_psia=r.p5, t5_degR=r.t5, w5_lbm_s=r.w_core, p7_psia=r.p7, t7_degR=r.t5,
+            w7_lbm_s=r.w_core, bleed_lbm_s=inp.bleed_frac * r.w2, pw_turbine_btu_s=r.pw_hpt,
+            pw_compressor_btu_s=r.pw_hpc, pw_accessory_btu_s=0.0, thrust_gross_lbf=fg,
+            ram_drag_lbf=r.ram_drag, thrust_lbf=fg - r.ram_drag, off_map=off_map,
+            starter_engaged=engaged, lit=lit)
+
+
+class TurbofanAdapter:
+    """What the full-range engine needs to know about the turbofan model."""
+
+    @staticmethod
+    def design_speeds(full):
+        return full.p.n1_design_rpm, full.p.n2_design_rpm
+
+    @staticmethod
+    def anchor(full, data: LowSpeedData, mf: float):
+        p = full.p
+        gas = p.gas
+        p2 = P_SL_PSIA * p.inlet_recovery
+        inp = EngineInputs(0.0, p2, T_SL_DEGR, P_SL_PSIA, 0.0)
+        s, o = full.initial_state(inp)
+        st: dict = {}
+        full.evaluate(s.x, s.n1_rpm, s.n2_rpm, s.wf_pph, s.tm_burner_degR, s.hl_hpt, s.hl_lpt,
+                      s.idx_hpt, s.idx_lpt, inp, steady=True, stations=st)
+        g = st.get
+        n1, n2 = s.n1_rpm, s.n2_rpm
+        w2, w13, w21, t2 = g("w2"), g("w13"), g("w21"), T_SL_DEGR
+        pr21 = g("pr_21")
+        fan_b = CompressorChar.anchored(w2, n1, p2, t2, g("p13"), g("t13"), w2 * g("dh_fan"),
+                                        data.fan.euler_slope, data.fan.loss_curvature)
+        fan_h = CompressorChar.anchored(w2, n1, p2, t2, p2 * pr21, g("t21"), w2 * g("dh_hub"),
+                                        data.fan.euler_slope, data.fan.loss_curvature)
+        p25 = g("p24") * g("pr_b")
+        boost = CompressorChar.anchored(w21, n1, g("p24"), g("t21"), p25, g("t25"),
+                                        g("pw_boost"), data.booster.euler_slope,
+                                        data.booster.loss_curvature)
+        hpc = CompressorChar.anchored(w21, n2, g("p26"), g("t25"), g("p3"), g("t3"), g("pw_hpc"),
+                                      data.hpc.euler_slope, data.hpc.loss_curvature)
+        cp_c = hpc.cp
+        t3, p3, w31, wf = g("t3"), g("p3"), g("w31"), g("wf")
+        w4, w41, wc1, wc2 = g("w4"), g("w41"), g("wc1"), g("wc2")
+        far41 = g("far41")
+        t45p_full = gas.t_products(g("h41") - g("dh_h"), far41, gas.t_from_hj_turbine_exit)
+        cp_h = g("dh_h") / (g("t41") - t45p_full)
+        t4 = g("t4")
+        t41 = (w4 * cp_h * t4 + wc1 * cp_c * t3) / (w4 * cp_h + wc1 * cp_c)
+        t45p = t41 - g("pw_hpt") / (w41 * cp_h)
+        hpt = TurbineChar.anchored(w41, n2, g("p4"), t41, g("p45"), t45p, g("pw_hpt"))
+        w45 = g("w45")
+        t45 = (w41 * cp_h * t45p + wc2 * cp_c * t3) / (w41 * cp_h + wc2 * cp_c)
+        cp_l = g("dh_l") / (g("t45") - g("t5"))
+        t5 = t45 - g("pw_lpt") / (w45 * cp_l)
+        lpt = TurbineChar.anchored(w45, n1, g("p48"), t45, g("p5"), t5, g("pw_lpt"))
+        pamb = P_SL_PSIA
+        core = NozzleChar.anchored(w45, t5, g("p7"), pamb, p.core_thrust_coeff, g("g7"))
+        byp = NozzleChar.anchored(w13, g("t13"), g("p17"), pamb, p.bypass_thrust_coeff, g("g17"))
+
+        def dk(w, t, pin, pout):
+            q = w * math.sqrt(t) / pin
+            return (1.0 - pout / pin) / (q * q)
+        q3 = w31 * math.sqrt(t3) / p3
+        eta = data.burner.eta_ref
+        burner = BurnerChar(cp_h * (t4 - t3) * w4 / (wf * eta), eta,
+                            p3 ** 1.75 * math.exp(t3 / 300.0) / w31,
+                            (1.0 - g("p4") / p3) / (q3 * q3), cp_h, p.soak_h_gain,
+                            p.soak_metal_capacity_btu_degR)
+        sh = data.shafts
+        fs = sh.friction_speed_pct / 100.0 * p.n2_design_rpm
+        hp_load = _loads_less_friction(p.hp_parasitic_btu_s / p.n2_design_rpm ** 2, 0.0, n2,
+                                       sh.hp_friction_lbf_ft, fs, p.name + ": HP")
+        lp_load = _loads_less_friction(p.lp_parasitic_btu_s / p.n1_design_rpm ** 2, 0.0, n1,
+                                       sh.lp_friction_lbf_ft, fs, p.name + ": LP")
+        params = SubIdleParams(
+            turbofan=True, n_lp_ref=n1, n_hp_ref=n2, w2_ref=w2, w21_ref=w21, fan_bypass=fan_b,
+            fan_hub=fan_h, booster=boost, hpc=hpc, hpt=hpt, lpt=lpt, core_nozzle=core,
+            bypass_nozzle=byp, k_hub_duct=dk(w21, g("t21"), p2 * pr21, g("p24")),
+            k_booster_duct=dk(w21, g("t25"), p25, g("p26")),
+            k_interturbine_duct=dk(w45, g("t45"), g("p45"), g("p48")),
+            k_exhaust_duct=dk(w45, g("t5"), g("p5"), g("p7")),
+            k_bypass_duct=dk(w13, g("t13"), g("p13"), g("p17")), burner=burner,
+            cool1_frac=p.hpt_cooling_frac, cool2_frac=p.lpt_cooling_frac,
+            lp_inertia_slug_ft2=p.lp_inertia_slug_ft2, hp_inertia_slug_ft2=p.hp_inertia_slug_ft2,
+            lp_load=lp_load, hp_load=hp_load, lp_friction_lbf_ft=sh.lp_friction_lbf_ft,
+            hp_friction_lbf_ft=sh.hp_friction_lbf_ft, friction_speed_rpm=fs,
+            speed_floor_rpm=sh.speed_floor_pct / 100.0 * p.n2_design_rpm)
+        anchor = dict(n2_idle_rpm=n2, wf_idle_pph=s.wf_pph, state=s, out=o)
+        return params, anchor
+
+    @staticmethod
+    def idle_n2_rpm(eng, inp: EngineInputs) -> float:
+        p = eng.full.p
+        return p.control.n2_min_pct / 100.0 * p.n2_design_rpm
+
+    @staticmethod
+    def speeds(s):
+        return s.n1_rpm, s.n2_rpm
+
+    @staticmethod
+    def metal(s):
+        return s.tm_burner_degR
+
+    @staticmethod
+    def n1dot(out):
+        return out.n1dot_rpm_s
+
+    @staticmethod
+    def n2dot(out):
+        return out.n2dot_rpm_s
+
+    @staticmethod
+    def w36(eng, out, inp):
+        p = eng.full.p
+        w21 = out.w2_lbm_s / (1.0 + out.bpr)
+        return w21 * (1.0 - p.hpt_cooling_frac - p.lpt_cooling_frac - inp.bleed_frac)
+
+    @staticmethod
+    def x_from_full(eng, out, inp):
+        lp = eng.low_params
+        pamb = inp.pamb_psia if inp else P_SL_PSIA
+        w21 = out.w2_lbm_s / (1.0 + out.bpr)
+        p4 = out.p3_psia * (1.0 - eng.full.p.burner_dp)
+        return [out.w2_lbm_s / lp.w2_ref, w21 / lp.w21_ref, p4 / out.hpt_pr / pamb,
+                out.p5_psia / pamb]
+
+    @staticmethod
+    def full_state(eng, inp: EngineInputs, s: FullRangeState):
+        full = eng.full
+        fs, _ = full.initial_state(replace(inp, lever=0.0, starter=False, ignition=False))
+        c = full.p.control
+        wf = min(max(s.wf_pph, c.wf_min_pph), c.wf_max_pph)
+        return fs._replace(n1_rpm=s.n1_rpm, n2_rpm=s.n2_rpm, n1dot_rpm_s=s.n1dot_rpm_s,
+                           n2dot_rpm_s=s.n2dot_rpm_s, tm_burner_degR=s.tm_burner_degR,
+                           qpc_btu_s=s.qpc_btu_s, wf_pph=wf, ctrl_ru=wf / s.p3_psia,
+                           p3_psia=s.p3_psia, egt_degR=s.last_out.egt_degR)
+
+    @staticmethod
+    def offset(out, d_thrust, d_egt):
+        return out._replace(thrust_lbf=out.thrust_lbf + d_thrust, t45_degR=out.t45_degR + d_egt)
+
+    @staticmethod
+    def outputs(eng, r, inp, phase, n1, n2, n1dot, n2dot, wf_pph, engaged, lit, off_map):
+        from .turbofan import TurbofanOutputs
+        p = eng.full.p
+        v = inp.v0_ft_s / 32.174
+        f_core = r.fg_core - r.w21 * v
+        f_byp = r.fg_bypass - r.w13 * v
+        nan = math.nan
+        return TurbofanOutputs(
+            inp.lever, phase, n1, n2, 100.0 * n1 / p.n1_design_rpm, 100.0 * n2 / p.n2_design_rpm,
+            n1dot, n2dot, wf_pph, r.w2, r.w13 / r.w21 if r.w21 > 1e-9 else nan,
+            r.p3 / inp.p2_psia, r.p3, r.t3, r.t4, r.t41, r.t45, r.t5, r.p5, f_core, f_byp,
+            f_core + f_byp, r.ram_drag, inp.bleed_frac * r.w21, r.w_core, r.w13, r.pw_fan,
+            r.pw_booster, r.pw_hpc, r.pw_hpt, r.pw_lpt, 0.0, 0.0, 0.0,
+            r.p13 / inp.p2_psia, nan, r.p4 / r.p45 if r.p45 > 0 else nan, nan, 0.0, 0, off_map,
+            0.0, engaged, lit)
+
+
+def wrap(full, folder: Path):
+    """The full-range engine of a full model whose data folder holds lowspeed.toml."""
+    turbofan = full.kind == "turbofan"
+    data = load_lowspeed(folder / "lowspeed.toml", turbofan)
+    return FullRangeEngine(full, data, TurbofanAdapter if turbofan else GexxAdapter)
