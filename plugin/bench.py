@@ -82,6 +82,45 @@ def engine_alone(name: str, steps: int, repeats: int) -> tuple[list[float], dict
     return us, info
 
 
+def engine_regimes(name: str, repeats: int) -> dict:
+    """Median µs per step in each regime of one engine at its native step: a ground start from
+    rest (crank, lightoff, start, run at idle), a rundown after cutoff, a windmill at 35,000 ft /
+    M0.8. Each scenario is flown repeats times; a step counts towards the phase it ends in."""
+    from .atmosphere import flight_condition
+    from .engines import load_engine
+    from .interfaces import EngineInputs
+    m = load_engine(name)
+    if not hasattr(m, "low"):
+        return {}
+    dt = m.p.native_dt_s
+    lo, _ = m.lever_range
+    costs: dict[str, list[float]] = {}
+
+    def fly(inp, running, events, until):
+        s, _ = m.initial_state(inp, running=running)
+        per: dict[str, list[float]] = {}
+        for k in range(int(until / dt)):
+            t = k * dt
+            for te, kv in events:
+                if te <= t < te + dt:
+                    inp = replace(inp, **kv)
+            t0 = time.perf_counter()
+            s, o = m.step(s, inp, dt)
+            per.setdefault(o.phase, []).append(time.perf_counter() - t0)
+        for ph, v in per.items():
+            costs.setdefault(ph, []).append(statistics.median(v))
+
+    fc = flight_condition(35000.0, 0.8, 0.0, m.p.inlet_recovery)
+    sls = EngineInputs(lo, 14.696 * m.p.inlet_recovery, 518.67, 14.696)
+    alt = EngineInputs(lo, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+    for _ in range(repeats):
+        fly(replace(sls, cutoff=True, starter=True, ignition=True), False,
+            [(10.0, dict(cutoff=False))], 70.0)
+        fly(sls, True, [(1.0, dict(cutoff=True))], 60.0)
+        fly(alt, True, [(0.5, dict(cutoff=True))], 40.0)
+    return {ph: 1e6 * statistics.median(v) for ph, v in costs.items()}
+
+
 def stock_b747_step(steps: int, repeats: int) -> list[float]:
     os.environ.setdefault("JSBSIM_DEBUG", "0")
     import jsbsim
@@ -173,7 +212,9 @@ def main(args) -> int:
         us, info = engine_alone(name, args.steps, repeats)
         engines[f"{name}/aerothermo"] = statistics.median(us)
         infos[name] = info
+    regimes = {name: engine_regimes(name, repeats) for name in ("gexx", "cf6-class")}
     result = {"machine": machine(), "repeats": repeats, "jsbsim_b747_step_us": stock,
+              "engine_regime_step_us": regimes,
               "frame_us": {"aerothermo": frame, "tf": None},
               "frame_recording_us": frame_rec,
               "recording_overhead_pct": 100.0 * (frame_rec / frame - 1.0),
@@ -196,6 +237,9 @@ def main(args) -> int:
           f"{d['refresh_pct']:.2f} % of steps ({d['evaluations_per_step']:.2f} evaluations per "
           f"step); continuity residual median {d['residual_median']:.1e}, 99th percentile "
           f"{d['residual_p99']:.1e}, max {d['residual_max']:.1e}")
+    for name, per in regimes.items():
+        print(f"  {name} per regime (us/step): " + ", ".join(
+            f"{ph} {v:.0f}" for ph, v in sorted(per.items(), key=lambda kv: kv[0])))
     print(f"  steady-state initialization: gexx {infos['gexx']['init_ms']:.1f} ms, cf6-class "
           f"{d['init_ms']:.0f} ms")
     return 0

@@ -57,7 +57,7 @@ TRIM_PROPERTIES = ("ic/alpha-deg", "ic/gamma-deg", "fcs/pitch-trim-cmd-norm",
                    "accelerations/qdot-rad_sec2")
 AIRCRAFT_OUTPUTS = ("velocities/vg-fps", "velocities/vc-kts", "position/h-sl-ft",
                     "attitude/psi-deg", "velocities/r-rad_sec", "inertia/weight-lbs")
-PHASES = {"run": 4}       # regime codes; the sub-idle regimes add their own
+from .cycle.fullrange import PHASE_CODES as PHASES   # regime codes (docs/ICD.md)
 PLUGIN_PREFIXES = ("propulsion/engine[", "external_reactions/engine", "fcs/throttle-cmd-norm[",
                    "ap/")
 
@@ -143,7 +143,8 @@ class Bridge:
         e = self.engines[i]
         wf_pph = out.fuel_flow_pph
         vals = (out.n1_pct, out.n2_pct, out.thrust_lbf, wf_pph / 3600.0, wf_pph,
-                out.egt_degR / 1.8 - 273.15, 1.0, float(PHASES.get(out.phase, 0)),
+                out.egt_degR / 1.8 - 273.15, 1.0 if out.phase == "run" else 0.0,
+                float(PHASES.get(out.phase, 0)),
                 float(model_code))
         for n, v in zip(e.outputs, vals):
             n.set_double_value(v)

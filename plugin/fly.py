@@ -123,10 +123,11 @@ def run(args) -> int:
         _trim(fdm, bridge, engines, n)
     for i, m in enumerate(engines):
         thr, cutoff, starter, ign, set_running = bridge.commands(i)
-        if not set_running:
-            raise UsageError(f"engine {i}: set-running is 0; engines that start from rest need the "
-                             "sub-idle regimes, not available yet")
-        states[i], outs[i] = m.initial_state(_inputs(m, bridge.flight_condition(), thr))
+        if not set_running and not hasattr(m, "low"):
+            raise UsageError(f"engine {i}: set-running is 0, and {m.p.name} has no low-speed "
+                             "data (lowspeed.toml) to start from rest")
+        inp = _inputs(m, bridge.flight_condition(), thr, cutoff or not set_running, starter, ign)
+        states[i], outs[i] = m.initial_state(inp, running=set_running)
         bridge.write(i, outs[i], 0)
     writer = sink = None
     if args.csv:
@@ -193,17 +194,24 @@ def _fly_loop(args, fdm, bridge, engines, states, outs, dt, burned, costs, slams
               recorder, last_cmd, last_phase, last_ap, show, wall0) -> int:
     n = len(engines)
     frame = 0
+    starved = [False] * n
     while True:
         t0 = time.perf_counter()
         t_now = fdm.get_sim_time()
         bridge.latch_autopilot()
         fc = bridge.flight_condition()
         for i, m in enumerate(engines):
-            thr = bridge.throttle(i)
-            states[i], outs[i] = m.step(states[i], _inputs(m, fc, thr), dt)
+            thr, cutoff, starter, ign, _ = bridge.commands(i)
+            # an engine whose feed tank ran dry flames out: no fuel reaches it
+            inp = _inputs(m, fc, thr, cutoff or starved[i], starter, ign)
+            states[i], outs[i] = m.step(states[i], inp, dt)
             slams.record(i, t_now, thr, outs[i].thrust_lbf, outs[i].n1_pct)
             bridge.write(i, outs[i], 0)
-            burned[i] += bridge.burn(i, outs[i].fuel_flow_pph / 3600.0 * dt)
+            want = outs[i].fuel_flow_pph / 3600.0 * dt
+            got = bridge.burn(i, want)
+            burned[i] += got
+            if got < want * (1.0 - 1e-9):
+                starved[i] = True
         costs.append(time.perf_counter() - t0)
         frame += 1
         if recorder is not None:
@@ -309,9 +317,11 @@ class SlamLog:
         return lines
 
 
-def _inputs(model, fc: tuple[float, float, float, float], throttle: float) -> EngineInputs:
+def _inputs(model, fc: tuple[float, float, float, float], throttle: float, cutoff: bool = False,
+            starter: bool = False, ignition: bool = False) -> EngineInputs:
     pamb, tamb, mach, v = fc
     p2, t2 = engine_face(pamb, tamb, mach, model.p.inlet_recovery)
     lever = model.lever_from_throttle(min(max(throttle, 0.0), 1.0))
-    inp, _ = model.clamp_inputs(EngineInputs(lever, p2, t2, pamb, v))
+    inp, _ = model.clamp_inputs(EngineInputs(lever, p2, t2, pamb, v, starter=starter,
+                                             ignition=ignition, cutoff=cutoff))
     return inp

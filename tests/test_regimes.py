@@ -115,10 +115,11 @@ def test_hung_start_on_low_start_air(engine):
 
 
 def test_hot_start_when_fuel_comes_too_early(engine):
-    """Fuel and ignition with the starter, at rest: the flame lights in very little air."""
+    """Fuel and ignition with the starter at rest, on a weak start-air supply (35 psia, 20 psig):
+    the flame lights in very little air and the EGT overshoots the start limit."""
     egt_limit, _ = limits(engine)
     rows = fly(engine, "--at", "0", *ENGINES[engine]["idle"], "starter=1", "ignition=1",
-               "cutoff=0", until=60.0)
+               "cutoff=0", "start_air_psia=35", until=60.0)
     assert max(r["egt_degR"] for r in rows) > egt_limit
     assert all(math.isfinite(r[k]) for r in rows for k in ("n2_pct", "egt_degR", "thrust_lbf"))
 
