@@ -25,13 +25,13 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import NamedTuple
 
-from ..config import Section, load, num, nums, open_section
+from ..config import load, num, nums, open_section
 from ..interfaces import EngineInputs
 from ..tables import fct
-from ..units import BTU_S_PER_HP, P_SL_PSIA, S_PER_H, T_SL_DEGR, degC_to_degR
+from ..units import (BTU_S_PER_HP, J_FT_LBF_PER_BTU, P_SL_PSIA, S_PER_H, T_SL_DEGR,
+                     degC_to_degR)
 from .subidle import (BurnerChar, CompressorChar, NozzleChar, SubIdleModel, SubIdleParams,
                       TurbineChar, RAD_S_PER_RPM, starter_power_btu_s)
-from ..units import J_FT_LBF_PER_BTU
 
 PHASES = ("off", "crank", "lightoff", "start", "run", "windmill", "rundown")
 PHASE_CODES = {name: i for i, name in enumerate(PHASES)}
@@ -150,7 +150,7 @@ class FullRangeState(NamedTuple):
     blend: tuple                # (thrust offset lbf, EGT offset degR, age s) or () when none
     blend_from: tuple           # outputs of the other model at a hand-over, waiting to be blended
     retry_s: float              # time until a failed hand-up is tried again
-    last_out: object = None
+    last_out: object = None     # last field (step() rebuilds the state by position)
 
 
 # ------------------------------------------------------------------------------------ engine
@@ -239,15 +239,16 @@ class FullRangeEngine:
     # ------------------------------------------------------------- step
     def step(self, s: FullRangeState, inp: EngineInputs, dt_s: float):
         if s.regime == FULL:
+            # the running engine's own state carries speeds, metal temperature and fuel; the
+            # wrapper's copies are brought up to date only when it hands down (_to_low)
             if self._transitions_full(s, inp):
                 return self._low_step(self._to_low(s, inp), inp, dt_s)
             fs, out = self.full.step(s.full, inp, dt_s)
-            n1, n2 = self.ad.speeds(fs)
-            blend, out = self._blend(s, out, dt_s)
-            new = s._replace(full=fs, n1_rpm=n1, n2_rpm=n2, wf_pph=out.wf_pph,
-                             p3_psia=out.p3_psia, tm_burner_degR=self.ad.metal(fs), blend=blend,
-                             blend_from=(), last_out=out)
-            return new, out
+            if s.blend or s.blend_from:
+                blend, out = self._blend(s, out, dt_s)
+                return s._replace(full=fs, blend=blend, blend_from=(), last_out=out), out
+            # s._replace(full=fs, last_out=out), built directly: this is the per-frame path
+            return tuple.__new__(FullRangeState, (FULL, fs) + s[2:-1] + (out,)), out
         return self._low_step(s, inp, dt_s)
 
     def _transitions_full(self, s: FullRangeState, inp: EngineInputs) -> bool:
@@ -255,18 +256,22 @@ class FullRangeEngine:
         speed the full model is used at)."""
         if inp.cutoff:
             return True
-        n2_idle = self.ad.idle_n2_rpm(self, inp)
-        return s.n2_rpm < self.data.handover.down_frac_of_idle * n2_idle
+        n2 = self.ad.speeds(s.full)[1]
+        return n2 < self.data.handover.down_frac_of_idle * self.ad.idle_n2_rpm(self, inp)
 
     def _to_low(self, s: FullRangeState, inp: EngineInputs) -> FullRangeState:
+        """The low-speed regime's state from the running engine's: the same speeds, their rates,
+        metal temperature and heat flux; the gas-path unknowns from its last flows."""
         out = s.last_out
-        x = self.ad.x_from_full(self, out, inp)
-        lit = not inp.cutoff
-        return s._replace(regime=LOW, full=None, x=tuple(x), n1dot_rpm_s=self.ad.n1dot(out),
-                          n2dot_rpm_s=self.ad.n2dot(out), qpc_btu_s=0.0, lit=lit,
-                          starter_engaged=False, cutout_latched=bool(inp.starter), ignite_s=0.0,
-                          w36_lbm_s=self.ad.w36(self, out, inp), theta_rel=1.0,
-                          blend=(), blend_from=(out.thrust_lbf, out.egt_degR))
+        fs = s.full
+        n1, n2 = self.ad.speeds(fs)
+        return s._replace(regime=LOW, full=None, x=tuple(self.ad.x_from_full(self, out, inp)),
+                          n1_rpm=n1, n2_rpm=n2, n1dot_rpm_s=self.ad.n1dot(out),
+                          n2dot_rpm_s=self.ad.n2dot(out), tm_burner_degR=self.ad.metal(fs),
+                          qpc_btu_s=fs.qpc_btu_s, lit=not inp.cutoff, starter_engaged=False,
+                          cutout_latched=bool(inp.starter), ignite_s=0.0, wf_pph=out.wf_pph,
+                          p3_psia=out.p3_psia, w36_lbm_s=self.ad.w36(self, out, inp),
+                          theta_rel=1.0, blend=(), blend_from=(out.thrust_lbf, out.egt_degR))
 
     def _blend(self, s: FullRangeState, out, dt_s: float):
         """Outputs of the model now in use, with the difference to the other model's last outputs
@@ -300,13 +305,7 @@ class FullRangeEngine:
             if engaged else 0.0
         offtake = inp.offtake_hp * BTU_S_PER_HP * self._offtake_online(inp, n2)
         n1e, n2e = max(n1, floor), max(n2, floor)
-        # the inlet's total-pressure loss grows with the flow squared (the input P2 carries it at
-        # the running engine's flow; at rest there is none, and P2 is the free-stream total)
-        rec = self.p.inlet_recovery
-        w_rel = min(max(s.x[0], 0.0), 1.0)
-        inp_gas = inp if rec >= 1.0 else replace(
-            inp, p2_psia=inp.p2_psia / rec * (1.0 - (1.0 - rec) * w_rel * w_rel))
-        x, r, ok = self.low.solve(s.x, n1e, n2e, wf / S_PER_H, lit, tm, inp_gas, offtake, st_pw)
+        x, r, ok = self.low.solve(s.x, n1e, n2e, wf / S_PER_H, lit, tm, inp, offtake, st_pw)
         n1dot, n2dot = self.low.derivatives(r, n1e, n2e)
         if n2 <= 0.0 and n2dot < 0.0:
             n2dot = 0.0
@@ -468,11 +467,12 @@ class GexxAdapter:
                                        k * p.accessory_scale * p.accessory_c3, n,
                                        sh.hp_friction_lbf_ft * k, fs, p.name + ": HP")
         params = SubIdleParams(
-            turbofan=False, n_lp_ref=n, n_hp_ref=n, w2_ref=w2, w21_ref=w2, fan_bypass=None,
-            fan_hub=None, booster=None, hpc=hpc, hpt=turb, lpt=None, core_nozzle=noz,
+            turbofan=False, inlet_recovery=p.inlet_recovery, w2_ref=w2, w21_ref=w2,
+            fan_bypass=None, fan_hub=None, booster=None, hpc=hpc, hpt=turb, lpt=None, core_nozzle=noz,
             bypass_nozzle=None, k_hub_duct=0.0, k_booster_duct=0.0, k_interturbine_duct=0.0,
             k_exhaust_duct=k_ex, k_bypass_duct=0.0, burner=burner, cool1_frac=c1, cool2_frac=c2,
-            lp_inertia_slug_ft2=p.inertia_slug_ft2 * mf, hp_inertia_slug_ft2=p.inertia_slug_ft2 * mf,
+            lp_inertia_slug_ft2=p.inertia_slug_ft2 * mf,
+            hp_inertia_slug_ft2=p.inertia_slug_ft2 * mf,
             lp_load=(0.0, 0.0), hp_load=hp_load, lp_friction_lbf_ft=0.0,
             hp_friction_lbf_ft=sh.hp_friction_lbf_ft * k, friction_speed_rpm=fs,
             speed_floor_rpm=sh.speed_floor_pct / 100.0 * p.design_speed_rpm)
@@ -609,8 +609,8 @@ class TurbofanAdapter:
         lp_load = _loads_less_friction(p.lp_parasitic_btu_s / p.n1_design_rpm ** 2, 0.0, n1,
                                        sh.lp_friction_lbf_ft, fs, p.name + ": LP")
         params = SubIdleParams(
-            turbofan=True, n_lp_ref=n1, n_hp_ref=n2, w2_ref=w2, w21_ref=w21, fan_bypass=fan_b,
-            fan_hub=fan_h, booster=boost, hpc=hpc, hpt=hpt, lpt=lpt, core_nozzle=core,
+            turbofan=True, inlet_recovery=p.inlet_recovery, w2_ref=w2, w21_ref=w21,
+            fan_bypass=fan_b, fan_hub=fan_h, booster=boost, hpc=hpc, hpt=hpt, lpt=lpt, core_nozzle=core,
             bypass_nozzle=byp, k_hub_duct=dk(w21, g("t21"), p2 * pr21, g("p24")),
             k_booster_duct=dk(w21, g("t25"), p25, g("p26")),
             k_interturbine_duct=dk(w45, g("t45"), g("p45"), g("p48")),

@@ -46,16 +46,10 @@ R_BTU = R_AIR_FT_LBF_PER_LBM_DEGR / J_FT_LBF_PER_BTU
 RAD_S_PER_RPM = 2.0 * math.pi / 60.0
 CHOKE_RATIO = 1.0 / 1.85          # Pamb/P at which the nozzle ellipse is taken as choked
 FAR_STOICH = 0.0676               # kerosene: fuel beyond this finds no oxygen and does not burn
-SQRT_SMOOTHING = 0.0            # turbine work: sqrt of the ideal drop smoothed below 2 % of idle's
-LAMINAR = 1e-3                    # laminar term of the ellipse laws: at flows below a few percent of
-                                  # idle the pressure drop turns linear in flow (as a viscous flow's
-                                  # does), which keeps the balance regular down to zero flow
+LAMINAR = 1e-3                    # laminar term of the ellipse laws: at the smallest flows the
+                                  # pressure drop turns linear in flow (as a viscous flow's does),
+                                  # which keeps the balance regular down to zero flow
 
-
-def _q_of(dp2: float, p_ref: float) -> float:
-    """The reduced flow q with q^2 + LAMINAR p_ref q = dp2 (the anchors' inverse)."""
-    b = LAMINAR * p_ref
-    return 0.5 * (-b + math.sqrt(b * b + 4.0 * dp2))
 
 
 def _gr(cp: float) -> float:
@@ -123,11 +117,7 @@ class TurbineChar:
         pr = p_out / p_in
         s = 1.0 - pr ** _gr(self.cp) if pr < 1.0 else 0.0
         u = n / math.sqrt(t_in) / self.nc_ref
-        # sqrt(s s_ref), smoothed at s -> 0 (finite slope) and exact at the anchor
-        sr = self.s_ref
-        d = SQRT_SMOOTHING * sr
-        root = (math.sqrt(s * sr + d * d) - d) / (math.sqrt(sr * sr + d * d) - d) * sr
-        frac = self.eta_ref * (2.0 * u * root - u * u * sr)
+        frac = self.eta_ref * (2.0 * u * math.sqrt(s * self.s_ref) - u * u * self.s_ref)
         return t_in * (1.0 - frac), w * self.cp * t_in * frac
 
 
@@ -185,8 +175,7 @@ class BurnerChar:
 @dataclass(frozen=True, slots=True)
 class SubIdleParams:
     turbofan: bool
-    n_lp_ref: float
-    n_hp_ref: float
+    inlet_recovery: float      # of the running engine's input P2, at its idle flow
     w2_ref: float
     w21_ref: float
     fan_bypass: CompressorChar | None
@@ -257,16 +246,16 @@ class SubIdleModel:
         self.p = p
         self.n_x = 4 if p.turbofan else 2
 
-    def x_anchor(self, pamb: float, p45: float, p5: float) -> list[float]:
-        if self.p.turbofan:
-            return [1.0, 1.0, p45 / pamb, p5 / pamb]
-        return [1.0, p5 / pamb]
-
     def gas_path(self, x, n1, n2, wf_lbm_s, lit, tm, inp, offtake_btu_s, starter_btu_s):
         """Residuals and results at unknowns x (flows relative to the anchor, pressures over
         ambient) for speeds n1, n2 (rpm), fuel lbm/s, flame on or off, metal temperature tm."""
         p = self.p
         p2, t2, pamb = inp.p2_psia, inp.t2_degR, inp.pamb_psia
+        if p.inlet_recovery < 1.0:
+            # the input P2 carries the running engine's inlet loss; below idle flow the loss
+            # falls with the flow squared and vanishes at rest (P2 is then the free-stream total)
+            w_rel = x[0] if 0.0 < x[0] < 1.0 else 0.0 if x[0] <= 0.0 else 1.0
+            p2 = p2 / p.inlet_recovery * (1.0 - (1.0 - p.inlet_recovery) * w_rel * w_rel)
         if p.turbofan:
             w2 = x[0] * p.w2_ref
             w21 = x[1] * p.w21_ref
@@ -339,8 +328,8 @@ class SubIdleModel:
                 - self._friction(p.lp_friction_lbf_ft, n1)
         else:
             pw_lp = 0.0
-        pw_hp = pw_hpt - pw_hpc - n2 * n2 * (c2 + c3 * n2) - self._friction(p.hp_friction_lbf_ft, n2) \
-            - offtake_btu_s + starter_btu_s
+        pw_hp = pw_hpt - pw_hpc - n2 * n2 * (c2 + c3 * n2) \
+            - self._friction(p.hp_friction_lbf_ft, n2) - offtake_btu_s + starter_btu_s
         r = SubIdleResult(w2, w13, w21, p13, t13, p3, t3, w36, t4, p4, t41, p45, t45, p5, t5, p7,
                           w45, fg_c, fg_b, ram, pw_lp, pw_hp, pw_hpt, pw_lpt, pw_fan, pw_boost,
                           pw_hpc, qpc, far, theta_rel, eta_b)
@@ -441,6 +430,3 @@ def starter_power_btu_s(torque_stall_lbf_ft: float, free_speed_rpm: float, suppl
         q = 0.0          # an overrunning clutch: the starter never brakes the engine
     return q * max(n_rpm, floor_rpm) * RAD_S_PER_RPM / J_FT_LBF_PER_BTU
 
-
-def fuel_lbm_s(wf_pph: float) -> float:
-    return wf_pph / S_PER_H
