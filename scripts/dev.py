@@ -20,8 +20,8 @@ VENV = ROOT / ".venv"
 PY = VENV / ("Scripts/python.exe" if os.name == "nt" else "bin/python")
 STAMP = VENV / ".installed"
 
-MAIN_JOB = ["-m", "plugin", "fly", "scripts/b747p_takeoff_roll.xml", "--csv",
-            "logs/b747p_takeoff_roll.csv", "--every", "12"]
+MAIN_JOB = ["-m", "plugin", "fly", "scripts/b747p_cold_start_takeoff.xml", "--csv",
+            "logs/b747p_cold_start_takeoff.csv", "--every", "12"]
 
 
 def ensure_env() -> None:

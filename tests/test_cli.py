@@ -58,10 +58,23 @@ def test_readme_first_command_runs_the_main_job():
     proc = subprocess.run([sys.executable, *cmd[1:]], cwd=ROOT, capture_output=True, text=True,
                           timeout=600, env=dict(os.environ))
     assert proc.returncode == 0, proc.stderr
-    assert "30.0 s flown" in proc.stdout and "engine 3: run" in proc.stdout
-    rows = csv_rows((ROOT / "logs" / "b747p_takeoff_roll.csv").read_text())
-    assert len(rows) == 300 and float(rows[-1]["time_s"]) == pytest.approx(30.0, abs=0.01)
-    assert float(rows[-1]["velocities/vg-fps"]) > 250.0
+    assert "420.0 s flown" in proc.stdout
+    rows = csv_rows((ROOT / "logs" / "b747p_cold_start_takeoff.csv").read_text())
+    assert float(rows[-1]["time_s"]) == pytest.approx(420.0, abs=0.01)
+    ph = "propulsion/engine[{}]/phase"
+    assert all(float(rows[0][ph.format(i)]) == 0.0 for i in range(4))      # cold and dark
+    # started one after the other, 3, 2, 1, 0, each within 90 s of the previous one running
+    t_run = [next(float(r["time_s"]) for r in rows if float(r[ph.format(i)]) == 4.0)
+             for i in range(4)]
+    assert t_run[3] < t_run[2] < t_run[1] < t_run[0]
+    for prev, i in ((None, 3), (3, 2), (2, 1), (1, 0)):
+        assert t_run[i] - (2.0 if prev is None else t_run[prev]) < 90.0
+    # then a take-off and a climb on all four
+    last = rows[-1]
+    assert all(float(last[ph.format(i)]) == 4.0 for i in range(4))
+    assert float(last["position/h-sl-ft"]) > 1500.0
+    assert 180.0 < float(last["velocities/vc-kts"]) < 340.0
+    assert float(last["velocities/vg-fps"]) > 250.0
 
 
 def test_bench_reports_medians_and_machine():

@@ -153,12 +153,13 @@ def test_trim_refuses_a_level_flight_the_engines_cannot_hold(tmp_path):
 
 
 def test_autopilot_holds_altitude_and_heading_with_an_engine_out():
-    """The 5-minute hands-off hold at climb-10k with engine 0 at idle (a shutdown needs the
-    sub-idle regimes): altitude within 300 ft, heading within 5 degrees of engagement."""
+    """The 5-minute hands-off hold at climb-10k with engine 0 shut down (windmilling): altitude
+    within 300 ft, heading within 5 degrees of engagement."""
     rows = csv_rows(run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_engine_out_hold.xml"),
                             "--csv", "-", "--quiet", "--every", "120").stdout)
     assert float(rows[-1]["time_s"]) == pytest.approx(300.0, abs=0.05)
-    assert float(rows[-1]["propulsion/engine[0]/n1"]) < 40.0          # engine 0 is at idle
+    assert float(rows[-1]["propulsion/engine[0]/phase"]) == 5.0       # engine 0 windmills
+    assert float(rows[-1]["propulsion/engine[0]/thrust-lbs"]) < 0.0   # and drags
     engaged = [r for r in rows if float(r["time_s"]) >= 1.0]
     h0, psi0 = float(engaged[0]["position/h-sl-ft"]), float(engaged[0]["attitude/psi-deg"])
     assert max(abs(float(r["position/h-sl-ft"]) - h0) for r in engaged) < 300.0
@@ -167,7 +168,9 @@ def test_autopilot_holds_altitude_and_heading_with_an_engine_out():
 
 def test_autopilot_follows_new_setpoints(tmp_path):
     text = (ROOT / "scripts" / "b747p_engine_out_hold.xml").read_text()
-    text = text.replace('<set name="fcs/throttle-cmd-norm[0]" value="0"/>',
+    old = '<set name="propulsion/engine[0]/cutoff-cmd" value="1"/>'
+    assert old in text
+    text = text.replace(old,
                         '<set name="ap/heading-setpoint-deg" value="170"/>'
                         '<set name="ap/altitude-setpoint-ft" value="10500"/>')
     text = text.replace('end="300.0"', 'end="120.0"')
@@ -176,3 +179,46 @@ def test_autopilot_follows_new_setpoints(tmp_path):
     last = csv_rows(run_cli("fly", "--no-rerun", str(script), "--csv", "-", "--quiet", "--every", "120").stdout)[-1]
     assert float(last["attitude/psi-deg"]) == pytest.approx(170.0, abs=1.0)
     assert float(last["position/h-sl-ft"]) == pytest.approx(10500.0, abs=50.0)
+
+
+def test_engine_cut_at_v1_yaws_toward_the_dead_engine_until_rudder():
+    """Engine 0 (left outboard) cut at 140 kt: the heading falls (yaw to the left) until the
+    rudder, 1.5 s later, stops and reverses the yaw; the take-off continues on three engines."""
+    rows = csv_rows(run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_engine_cut_v1.xml"),
+                            "--csv", "-", "--quiet", "--every", "12").stdout)
+    t = [float(r["time_s"]) for r in rows]
+    vc = [float(r["velocities/vc-kts"]) for r in rows]
+    psi = [float(r["attitude/psi-deg"]) for r in rows]
+    yaw = [float(r["velocities/r-rad_sec"]) for r in rows]
+    i_cut = next(i for i, v in enumerate(vc) if v >= 140.0)
+    before = psi[i_cut]
+    window = [i for i in range(len(t)) if t[i_cut] < t[i] <= t[i_cut] + 1.5]
+    assert min(yaw[i] for i in window) < -0.01                  # yawing toward engine 0
+    assert psi[window[-1]] < before - 0.5
+    i_min = min(range(i_cut, len(t)), key=lambda i: psi[i])
+    assert t[i_min] - t[i_cut] < 10.0                         # the rudder stops the swing
+    assert before - psi[i_min] < 10.0
+    assert any(yaw[i] > 0.0 for i in range(i_min, len(t)))    # and brings the nose back
+    last = rows[-1]
+    assert float(last["position/h-sl-ft"]) > 800.0            # the take-off went on
+    assert float(last["propulsion/engine[0]/phase"]) == 5.0   # engine 0 windmills
+    assert all(float(last[f"propulsion/engine[{i}]/phase"]) == 4.0 for i in (1, 2, 3))
+    assert abs(float(last["attitude/psi-deg"]) - 150.0) < 3.0
+
+
+def test_inflight_shutdown_windmill_and_relight():
+    rows = csv_rows(run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_inflight_relight.xml"),
+                            "--csv", "-", "--quiet", "--every", "60").stdout)
+    ph = [float(r["propulsion/engine[2]/phase"]) for r in rows]
+    t = [float(r["time_s"]) for r in rows]
+    seq = [p for i, p in enumerate(ph) if i == 0 or p != ph[i - 1]]
+    assert seq == [4.0, 5.0, 2.0, 3.0, 4.0], seq    # run, windmill, lightoff, start, run
+    t_wm = next(ti for ti, p in zip(t, ph) if p == 5.0)
+    t_back = next(ti for ti, p in zip(t, ph) if ti > 70.0 and p == 4.0)
+    assert t_wm - 10.0 < 1.0 and t_back - 70.0 < 60.0
+    wm = [r for r, ti in zip(rows, t) if 40.0 <= ti < 70.0]
+    assert all(float(r["propulsion/engine[2]/thrust-lbs"]) < 0.0 for r in wm)
+    assert 10.0 < float(wm[-1]["propulsion/engine[2]/n1"]) < 40.0
+    h = [float(r["position/h-sl-ft"]) for r in rows if float(r["time_s"]) >= 1.0]
+    assert max(abs(v - 10000.0) for v in h) < 300.0
+    assert float(rows[-1]["propulsion/engine[2]/thrust-lbs"]) > 10000.0

@@ -305,7 +305,15 @@ class FullRangeEngine:
             if engaged else 0.0
         offtake = inp.offtake_hp * BTU_S_PER_HP * self._offtake_online(inp, n2)
         n1e, n2e = max(n1, floor), max(n2, floor)
-        x, r, ok = self.low.solve(s.x, n1e, n2e, wf / S_PER_H, lit, tm, inp, offtake, st_pw)
+        args = (n1e, n2e, wf / S_PER_H, lit, tm, inp, offtake, st_pw)
+        x, r, ok = self.low.solve(s.x, *args)
+        for guess in () if r is not None else self._fresh_guesses(s, inp, n1, n2):
+            x, r, ok = self.low.solve(guess, *args)     # the last flows are off this model's
+            if r is not None:                            # range (a cut at high power)
+                break
+        if r is None:                 # nothing evaluates: hold the last outputs, flag off_map
+            out = s.last_out._replace(off_map=True)
+            return s._replace(n1_rpm=n1, n2_rpm=n2, tm_burner_degR=tm, last_out=out), out
         n1dot, n2dot = self.low.derivatives(r, n1e, n2e)
         if n2 <= 0.0 and n2dot < 0.0:
             n2dot = 0.0
@@ -327,6 +335,17 @@ class FullRangeEngine:
                 and n2 >= d.handover.up_frac_of_idle * self.ad.idle_n2_rpm(self, inp):
             new = self._to_full(new, inp, out)
         return new, out
+
+    def _fresh_guesses(self, s: FullRangeState, inp: EngineInputs, n1: float, n2: float):
+        """Gas-path starting points from similarity with the anchor: flows in proportion to the
+        spool speeds, pressures the last ones or the engine-face pressure."""
+        a = self.anchor
+        r1 = n1 / a["n1_idle_rpm"]
+        r2 = n2 / a["n2_idle_rpm"]
+        pr = inp.p2_psia / inp.pamb_psia
+        if self.low_params.turbofan:
+            return ([r1, min(r1, r2), s.x[2], s.x[3]], [r1, min(r1, r2), pr, pr])
+        return ([r2, s.x[1]], [r2, pr])
 
     def _to_full(self, s: FullRangeState, inp: EngineInputs, out) -> FullRangeState:
         """Hand the lit engine near idle to the full model: its steady idle at this flight
@@ -476,7 +495,8 @@ class GexxAdapter:
             lp_load=(0.0, 0.0), hp_load=hp_load, lp_friction_lbf_ft=0.0,
             hp_friction_lbf_ft=sh.hp_friction_lbf_ft * k, friction_speed_rpm=fs,
             speed_floor_rpm=sh.speed_floor_pct / 100.0 * p.design_speed_rpm)
-        anchor = dict(n2_idle_rpm=n, wf_idle_pph=o.wf_pph, a8_in2=s.a8_in2, state=s, out=o)
+        anchor = dict(n1_idle_rpm=n, n2_idle_rpm=n, wf_idle_pph=o.wf_pph, a8_in2=s.a8_in2,
+                      state=s, out=o)
         return params, anchor
 
     @staticmethod
@@ -621,7 +641,7 @@ class TurbofanAdapter:
             lp_load=lp_load, hp_load=hp_load, lp_friction_lbf_ft=sh.lp_friction_lbf_ft,
             hp_friction_lbf_ft=sh.hp_friction_lbf_ft, friction_speed_rpm=fs,
             speed_floor_rpm=sh.speed_floor_pct / 100.0 * p.n2_design_rpm)
-        anchor = dict(n2_idle_rpm=n2, wf_idle_pph=s.wf_pph, state=s, out=o)
+        anchor = dict(n1_idle_rpm=n1, n2_idle_rpm=n2, wf_idle_pph=s.wf_pph, state=s, out=o)
         return params, anchor
 
     @staticmethod

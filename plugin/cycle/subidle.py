@@ -86,7 +86,9 @@ class CompressorChar:
         d = om - nu
         loss = (1.0 - self.eta_ref) * (nu * nu + self.loss_curvature * d * d)
         dtau = self.dtau_ref * lam
-        tau_i = 1.0 + self.dtau_ref * (lam - loss)
+        if dtau < -0.5:
+            dtau = -0.5          # far off the characteristics (a trial point): temperatures stay
+        tau_i = 1.0 + self.dtau_ref * (lam - loss)      # positive, the balance rejects the point
         if tau_i < 0.2:
             tau_i = 0.2
         return p_in * tau_i ** (1.0 / _gr(self.cp)), t_in * (1.0 + dtau), w * self.cp * t_in * dtau
@@ -344,7 +346,11 @@ class SubIdleModel:
         """Newton on the continuity residuals from x0. Returns (x, result, converged)."""
         x = list(x0)
         nx = self.n_x
-        res, r = self.gas_path(x, n1, n2, wf_lbm_s, lit, tm, inp, offtake_btu_s, starter_btu_s)
+        try:
+            res, r = self.gas_path(x, n1, n2, wf_lbm_s, lit, tm, inp, offtake_btu_s,
+                                   starter_btu_s)
+        except (ValueError, ZeroDivisionError, OverflowError):
+            return x, None, False
         err = max(abs(v) for v in res)
         for _ in range(iterations):
             if err < tol:
