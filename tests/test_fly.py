@@ -222,3 +222,25 @@ def test_inflight_shutdown_windmill_and_relight():
     h = [float(r["position/h-sl-ft"]) for r in rows if float(r["time_s"]) >= 1.0]
     assert max(abs(v - 10000.0) for v in h) < 300.0
     assert float(rows[-1]["propulsion/engine[2]/thrust-lbs"]) > 10000.0
+
+
+def test_an_engine_whose_tank_runs_dry_flames_out(tmp_path):
+    """Tank 0 (engine 0's feed) holds 60 lb at take-off thrust (about 11 s of fuel): engine 0
+    flames out when it has burnt them and runs down; the others keep running."""
+    script = tmp_path / "dry.xml"
+    text = (ROOT / "scripts" / "b747p_takeoff_roll.xml").read_text().replace(
+        '<set name="fcs/throttle-cmd-norm[0]" value="1"/>',
+        '<set name="fcs/throttle-cmd-norm[0]" value="1"/>'
+        '<set name="propulsion/tank[0]/contents-lbs" value="60"/>')
+    script.write_text(text)
+    rows = csv_rows(run_cli("fly", "--no-rerun", str(script), "--csv", "-", "--quiet",
+                            "--every", "12").stdout)
+    last = rows[-1]
+    assert float(last["propulsion/engine[0]/phase"]) in (5.0, 6.0)      # windmill / rundown
+    assert float(last["propulsion/engine[0]/fuel-flow-pph"]) == 0.0
+    assert float(last["propulsion/engine[0]/n2"]) < 70.0
+    assert all(float(last[f"propulsion/engine[{i}]/phase"]) == 4.0 for i in (1, 2, 3))
+    i_out = next(i for i, r in enumerate(rows) if float(r["propulsion/engine[0]/phase"]) != 4)
+    dt = float(rows[1]["time_s"]) - float(rows[0]["time_s"])
+    burnt = sum(float(r["propulsion/engine[0]/fuel-flow-rate-pps"]) for r in rows[1:i_out]) * dt
+    assert burnt == pytest.approx(60.0, rel=0.03)          # out of fuel when the tank is empty
