@@ -1,4 +1,4 @@
-"""Command line: python -m plugin {engine, bench, fly, view} ..."""
+"""Command line: python -m plugin {engine, bench, fly, tf-generate, view} ..."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from . import bench, engine_cli, fly
+from .tf import generate as tf_generate
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -15,6 +16,7 @@ def build_parser() -> argparse.ArgumentParser:
     engine_cli.add_parser(sub)
     bench.add_parser(sub)
     fly.add_parser(sub)
+    tf_generate.add_parser(sub)
     v = sub.add_parser("view", help="open a recording in the Rerun viewer shipped with rerun-sdk")
     v.add_argument("file", metavar="FILE")
     v.set_defaults(func=view)

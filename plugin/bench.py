@@ -45,12 +45,13 @@ def _median_us(fn, steps: int, repeats: int) -> list[float]:
     return out
 
 
-def engine_alone(name: str, steps: int, repeats: int) -> tuple[list[float], dict]:
+def engine_alone(name: str, steps: int, repeats: int,
+                 model: str = "aerothermo") -> tuple[list[float], dict]:
     """µs per step of one engine through lever slams (every 10 s of simulated time)."""
     import numpy as np
     from .engines import load_engine
     from .interfaces import EngineInputs
-    m = load_engine(name)
+    m = load_engine(name, model=model)
     dt = m.p.native_dt_s
     lo, hi = m.lever_range
     inp = EngineInputs(lo, 14.696 * m.p.inlet_recovery, 518.67, 14.696)
@@ -65,7 +66,7 @@ def engine_alone(name: str, steps: int, repeats: int) -> tuple[list[float], dict
         s = s0
         for k in range(n):
             s, o = m.step(s, levers[(k // period) % 2], dt)
-            if hasattr(o, "residual_max"):
+            if hasattr(o, "residual_max") and o.phase == "run":
                 stats["passes"].append(o.passes)
                 stats["residual"].append(o.residual_max)
 
@@ -140,7 +141,8 @@ def stock_b747_step(steps: int, repeats: int) -> list[float]:
     return _median_us(run, steps, repeats)
 
 
-def plugin_frame(steps: int, repeats: int, record: bool = False) -> list[float]:
+def plugin_frame(steps: int, repeats: int, record: bool = False,
+                 model: str = "aerothermo") -> list[float]:
     """A B747P frame on the runway at take-off throttle: JSBSim step, bridge, four engines
     (and, with record, the Rerun recording at fly's default rate, to a temporary file)."""
     os.environ.setdefault("JSBSIM_DEBUG", "0")
@@ -151,7 +153,7 @@ def plugin_frame(steps: int, repeats: int, record: bool = False) -> list[float]:
     from .fly import load_installation
     from .interfaces import EngineInputs
     inst = load_installation("B747P")
-    models = [load_engine(t) for t in inst.engine_types]
+    models = [load_engine(t, model=model) for t in inst.engine_types]
     fdm = jsbsim.FGFDMExec(str(REPO_ROOT), None)
     fdm.set_debug_level(0)
     bridge = Bridge(fdm, list(inst.feed_tanks))
@@ -181,7 +183,7 @@ def plugin_frame(steps: int, repeats: int, record: bool = False) -> list[float]:
             for i, m in enumerate(models):
                 bridge.commands(i)
                 states[i], o = m.step(states[i], inputs(m), dt)
-                bridge.write(i, o, 0)
+                bridge.write(i, o, 0 if model == "aerothermo" else 1)
                 bridge.burn(i, o.fuel_flow_pph / 3600.0 * dt)
             frame[0] += 1
             if recorder is not None and frame[0] % 4 == 0:
@@ -206,16 +208,18 @@ def main(args) -> int:
     stock = statistics.median(stock_b747_step(args.steps * 4, repeats))
     frame = statistics.median(plugin_frame(args.steps, repeats))
     frame_rec = statistics.median(plugin_frame(args.steps, repeats, record=True))
+    frame_tf = statistics.median(plugin_frame(args.steps, repeats, model="tf"))
     engines = {}
     infos = {}
-    for name in ("gexx", "cf6-class"):
-        us, info = engine_alone(name, args.steps, repeats)
-        engines[f"{name}/aerothermo"] = statistics.median(us)
-        infos[name] = info
+    for name, model in (("gexx", "aerothermo"), ("cf6-class", "aerothermo"), ("cf6-class", "tf")):
+        us, info = engine_alone(name, args.steps, repeats, model)
+        engines[f"{name}/{model}"] = statistics.median(us)
+        if model == "aerothermo":
+            infos[name] = info
     regimes = {name: engine_regimes(name, repeats) for name in ("gexx", "cf6-class")}
     result = {"machine": machine(), "repeats": repeats, "jsbsim_b747_step_us": stock,
               "engine_regime_step_us": regimes,
-              "frame_us": {"aerothermo": frame, "tf": None},
+              "frame_us": {"aerothermo": frame, "tf": frame_tf},
               "frame_recording_us": frame_rec,
               "recording_overhead_pct": 100.0 * (frame_rec / frame - 1.0),
               "engine_step_us": engines, "engine_details": infos}
@@ -228,8 +232,8 @@ def main(args) -> int:
           f"{frame / stock:6.1f} x")
     print(f"  the same, recording to Rerun (30 Hz):            {frame_rec:8.1f} us "
           f"{frame_rec / stock:6.1f} x   (+{100.0 * (frame_rec / frame - 1.0):.1f} %)")
-    print("  B747P frame, four TF engines:                    (transfer-function models not "
-          "available yet)")
+    print(f"  B747P frame, four cf6-class TF engines:          {frame_tf:8.1f} us "
+          f"{frame_tf / stock:6.1f} x")
     for k, v in engines.items():
         print(f"  {k} engine step alone:{'':>{21 - len(k)}} {v:8.1f} us {v / stock:6.1f} x")
     d = infos["cf6-class"]

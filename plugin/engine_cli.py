@@ -169,10 +169,7 @@ def guarded(run):
 
 
 def run(args) -> int:
-    if args.model == "tf":
-        raise UsageError("--model tf: transfer-function models are not available yet "
-                         "(they are generated from the aerothermo model by tf-generate)")
-    model = load_engine(args.engine)
+    model = load_engine(args.engine, model=args.model)
     dt = model.p.native_dt_s if args.dt is None else args.dt
     if not (math.isfinite(dt) and 1e-4 <= dt <= 0.1):
         raise UsageError(f"--dt {dt}: must be between 0.0001 and 0.1 s")

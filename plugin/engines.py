@@ -13,6 +13,7 @@ from .config import ConfigError, Section, open_section
 REPO_ROOT = Path(__file__).resolve().parent.parent
 ENGINES_DIR = REPO_ROOT / "engines"
 MODEL_KINDS = ("gexx-turbojet", "turbofan", "scaled")
+MODELS = ("aerothermo", "tf")
 
 
 def resolve_engine_dir(name_or_path: str | Path) -> Path:
@@ -27,8 +28,11 @@ def resolve_engine_dir(name_or_path: str | Path) -> Path:
                       f"(available: {', '.join(names) or 'none'})")
 
 
-def load_engine(name_or_path: str | Path, _seen: tuple[Path, ...] = ()):
-    """The engine model of a folder (an object with initial_state and step)."""
+def load_engine(name_or_path: str | Path, _seen: tuple[Path, ...] = (), model: str = "aerothermo"):
+    """The engine model of a folder (an object with initial_state and step): its aerothermo
+    model, or with model="tf" the transfer-function model generated from it (tf.toml)."""
+    if model == "tf":
+        return _load_tf(name_or_path)
     folder = resolve_engine_dir(name_or_path)
     if folder in _seen:
         raise ConfigError(f"{folder / 'engine.toml'}: scaled engines refer to each other in a loop")
@@ -41,6 +45,21 @@ def load_engine(name_or_path: str | Path, _seen: tuple[Path, ...] = ()):
         return _full_range(load_turbofan(folder, top), folder)
     from .cycle.gexx_data import load_gexx
     return _full_range(load_gexx(folder, top), folder)
+
+
+def _load_tf(name_or_path):
+    from .cycle.fullrange import FullRangeEngine, TFAdapter
+    from .tf.model import load_tf
+    folder = resolve_engine_dir(name_or_path)
+    base = load_engine(folder)
+    at = getattr(base, "full", base)
+    if at.kind != "turbofan":
+        raise ConfigError(f"engine '{name_or_path}': transfer-function models exist for turbofan "
+                          f"engines only ({at.p.name} is a {at.kind})")
+    tf = load_tf(folder, at)
+    if isinstance(base, FullRangeEngine):
+        return FullRangeEngine(tf, base.data, TFAdapter)
+    return tf
 
 
 def _full_range(full, folder: Path):

@@ -95,8 +95,9 @@ def run(args) -> int:
     import os
     os.environ.setdefault("JSBSIM_DEBUG", "0")    # no banner on stdout (the CSV may go there)
     import jsbsim
-    if args.model != "aerothermo":
-        raise UsageError(f"--model {args.model}: transfer-function models are not available yet")
+    if args.model == "auto":
+        raise UsageError("--model auto: the choice of model by frame budget is not available yet; "
+                         "give --model aerothermo or --model tf")
     script = Path(args.script).resolve()
     if not script.is_file():
         raise UsageError(f"{args.script}: no such runscript")
@@ -106,7 +107,8 @@ def run(args) -> int:
     if unknown:
         raise UsageError(f"{script}: property {unknown[0]} is not in the interface "
                          "(docs/ICD.md lists the plug-in's properties)")
-    models = {t: load_engine(t) for t in set(inst.engine_types)}
+    models = {t: load_engine(t, model=args.model) for t in set(inst.engine_types)}
+    code = MODEL_CODES[args.model]
     engines = [models[t] for t in inst.engine_types]
     fdm = jsbsim.FGFDMExec(str(REPO_ROOT), None)
     fdm.set_debug_level(0)
@@ -128,7 +130,7 @@ def run(args) -> int:
                              "data (lowspeed.toml) to start from rest")
         inp = _inputs(m, bridge.flight_condition(), thr, cutoff or not set_running, starter, ign)
         states[i], outs[i] = m.initial_state(inp, running=set_running)
-        bridge.write(i, outs[i], 0)
+        bridge.write(i, outs[i], code)
     writer = sink = None
     if args.csv:
         try:
@@ -162,7 +164,7 @@ def run(args) -> int:
     show = not args.quiet and sys.stderr.isatty()
     try:
         frame = _fly_loop(args, fdm, bridge, engines, states, outs, dt, burned, costs, slams,
-                          writer, recorder, last_cmd, last_phase, last_ap, show, wall0)
+                          writer, recorder, last_cmd, last_phase, last_ap, show, wall0, code)
     except KeyboardInterrupt:
         interrupted = True
         frame = len(costs)
@@ -191,7 +193,7 @@ def run(args) -> int:
 
 
 def _fly_loop(args, fdm, bridge, engines, states, outs, dt, burned, costs, slams, writer,
-              recorder, last_cmd, last_phase, last_ap, show, wall0) -> int:
+              recorder, last_cmd, last_phase, last_ap, show, wall0, code) -> int:
     n = len(engines)
     frame = 0
     starved = [False] * n
@@ -206,7 +208,7 @@ def _fly_loop(args, fdm, bridge, engines, states, outs, dt, burned, costs, slams
             inp = _inputs(m, fc, thr, cutoff or starved[i], starter, ign)
             states[i], outs[i] = m.step(states[i], inp, dt)
             slams.record(i, t_now, thr, outs[i].thrust_lbf, outs[i].n1_pct)
-            bridge.write(i, outs[i], 0)
+            bridge.write(i, outs[i], code)
             want = outs[i].fuel_flow_pph / 3600.0 * dt
             got = bridge.burn(i, want)
             burned[i] += got
@@ -315,6 +317,9 @@ class SlamLog:
                 lines.append(f"  engine {i} {'acceleration' if up else 'deceleration'} at "
                              f"{t0:.2f} s: " + ", ".join(words))
         return lines
+
+
+MODEL_CODES = {"aerothermo": 0, "tf": 1}       # propulsion/engine[i]/model (docs/ICD.md)
 
 
 def _inputs(model, fc: tuple[float, float, float, float], throttle: float, cutoff: bool = False,

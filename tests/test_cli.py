@@ -83,7 +83,8 @@ def test_bench_reports_medians_and_machine():
     r = json.loads(proc.stdout)
     assert r["machine"] and r["repeats"] == 3
     assert r["jsbsim_b747_step_us"] > 0 and r["frame_us"]["aerothermo"] > 0
-    assert set(r["engine_step_us"]) == {"gexx/aerothermo", "cf6-class/aerothermo"}
+    assert set(r["engine_step_us"]) == {"gexx/aerothermo", "cf6-class/aerothermo", "cf6-class/tf"}
+    assert r["frame_us"]["tf"] > 0
     assert r["engine_details"]["cf6-class"]["passes"] == 3
     table = run_cli("bench", "--repeats", "3", "--steps", "100").stdout
     assert "machine:" in table and "stock JSBSim B747 step" in table and " x" in table

@@ -268,7 +268,7 @@ class FullRangeEngine:
         return s._replace(regime=LOW, full=None, x=tuple(self.ad.x_from_full(self, out, inp)),
                           n1_rpm=n1, n2_rpm=n2, n1dot_rpm_s=self.ad.n1dot(out),
                           n2dot_rpm_s=self.ad.n2dot(out), tm_burner_degR=self.ad.metal(fs),
-                          qpc_btu_s=fs.qpc_btu_s, lit=not inp.cutoff, starter_engaged=False,
+                          qpc_btu_s=getattr(fs, "qpc_btu_s", 0.0), lit=not inp.cutoff, starter_engaged=False,
                           cutout_latched=bool(inp.starter), ignite_s=0.0, wf_pph=out.wf_pph,
                           p3_psia=out.p3_psia, w36_lbm_s=self.ad.w36(self, out, inp),
                           theta_rel=1.0, blend=(), blend_from=(out.thrust_lbf, out.egt_degR))
@@ -641,7 +641,8 @@ class TurbofanAdapter:
             lp_load=lp_load, hp_load=hp_load, lp_friction_lbf_ft=sh.lp_friction_lbf_ft,
             hp_friction_lbf_ft=sh.hp_friction_lbf_ft, friction_speed_rpm=fs,
             speed_floor_rpm=sh.speed_floor_pct / 100.0 * p.n2_design_rpm)
-        anchor = dict(n1_idle_rpm=n1, n2_idle_rpm=n2, wf_idle_pph=s.wf_pph, state=s, out=o)
+        anchor = dict(n1_idle_rpm=n1, n2_idle_rpm=n2, wf_idle_pph=s.wf_pph, state=s, out=o,
+                      w36=w31)
         return params, anchor
 
     @staticmethod
@@ -718,3 +719,60 @@ def wrap(full, folder: Path):
     turbofan = full.kind == "turbofan"
     data = load_lowspeed(folder / "lowspeed.toml", turbofan)
     return FullRangeEngine(full, data, TurbofanAdapter if turbofan else GexxAdapter)
+
+
+class TFAdapter(TurbofanAdapter):
+    """The transfer-function model of a turbofan (plugin/tf/model.py) above idle; below idle the
+    same low-speed model as its aerothermo engine, anchored on that engine's ground idle."""
+
+    @staticmethod
+    def anchor(full, data: LowSpeedData, mf: float):
+        return TurbofanAdapter.anchor(full.at, data, mf)
+
+    @staticmethod
+    def speeds(s):
+        o = s.last_out
+        return o.n1_rpm, o.n2_rpm
+
+    @staticmethod
+    def metal(s):
+        return s.last_out.tm_burner_degR
+
+    @staticmethod
+    def w36(eng, out, inp):
+        """Burner flow scaled from idle's by P3 (the core's flow function is nearly fixed)."""
+        a = eng.anchor["out"]
+        return eng.anchor["w36"] * out.p3_psia / a.p3_psia
+
+    @staticmethod
+    def x_from_full(eng, out, inp):
+        """Gas-path starting point by similarity with the anchor (flows with the speeds)."""
+        a = eng.anchor
+        r1, r2 = out.n1_rpm / a["n1_idle_rpm"], out.n2_rpm / a["n2_idle_rpm"]
+        pr = (inp.p2_psia / inp.pamb_psia) if inp else 1.0
+        return [r1, min(r1, r2), pr, pr]
+
+    @staticmethod
+    def full_state(eng, inp: EngineInputs, s: FullRangeState):
+        tf = eng.full
+        th = inp.t2_degR / T_SL_DEGR
+        c = tf.p.control
+        wf = min(max(s.wf_pph, c.wf_min_pph), c.wf_max_pph)
+        rth = math.sqrt(th)
+        fs, _ = tf.state_at(replace(inp, lever=0.0), wf,
+                            n1c=100.0 * s.n1_rpm / tf.p.n1_design_rpm / rth,
+                            n2c=100.0 * s.n2_rpm / tf.p.n2_design_rpm / rth,
+                            tmc=s.tm_burner_degR / th)
+        return fs._replace(ctrl_ru=wf / s.p3_psia, p3_psia=s.p3_psia,
+                           egt_degR=s.last_out.egt_degR)
+
+    @staticmethod
+    def outputs(eng, r, inp, phase, n1, n2, n1dot, n2dot, wf_pph, engaged, lit, off_map):
+        from ..tf.model import TFOutputs
+        p = eng.full.p
+        v = inp.v0_ft_s / 32.174
+        f_core = r.fg_core - r.w21 * v
+        f_byp = r.fg_bypass - r.w13 * v
+        return TFOutputs(inp.lever, phase, n1, n2, 100.0 * n1 / p.n1_design_rpm,
+                         100.0 * n2 / p.n2_design_rpm, n1dot, n2dot, wf_pph, r.p3, r.t45,
+                         f_core, f_byp, f_core + f_byp, math.nan, off_map, engaged, lit)

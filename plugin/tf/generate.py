@@ -1,0 +1,246 @@
+"""`python -m plugin tf-generate ENGINE`: transfer-function data from the engine's aerothermo model.
+
+AIR4548B 4.5: steady-state baselines of corrected outputs against corrected fuel flow at each flight
+condition of a grid (altitude x Mach), and the transient coefficients obtained from the aerothermo
+model's own partial derivatives (4.5.1.1: "obtained from the partial derivative matrices of a state
+space model"): for each baseline point the balanced cycle is perturbed and gives
+
+- each spool's own time constant, its speed perturbed by 1 % with the fuel and the other spool held:
+  tau = -dN / dNdot (the lags of Eq. 10: N2 lags its baseline at the fuel flow, N1 its baseline at
+  the lagged N2);
+- with both speeds held and the fuel at 0.6, 1.4 and 2 times the steady fuel, N2's rate and the
+  immediate changes of gross thrust, EGT and P3: the large-signal direct (lead) part of each
+  response and the acceleration a slam gives (4.5.3.5: nonlinear torque integration).
+
+The data go to ENGINE/tf.toml with their provenance (generator version, a hash of the engine's data
+files, the date). Deterministic: the same engine data give the same numbers.
+"""
+
+from __future__ import annotations
+
+import datetime
+import hashlib
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..atmosphere import flight_condition
+from ..config import ConfigError
+from ..interfaces import EngineInputs
+from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
+
+GENERATOR_VERSION = "1"
+ALT_FT = (0.0, 7500.0, 15000.0, 22500.0, 30000.0, 37500.0, 45000.0)
+MACH = (0.0, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9)
+LEVERS = (0.0, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
+SPEED_STEP = 0.01
+METAL_STEP_DEGR = 50.0
+FIELDS = ("wfc", "n1c", "n2c", "fg_core", "fg_bypass", "w2c", "core_frac", "egt", "p3", "tm",
+          "tau_n1", "tau_n2", "n2dot_n1", "p3_n1", "egt_n1", "n2dot_tm", "egt_tm") + tuple(
+              f"{y}_q{i}" for y in ("n2dot", "n1dot", "dfg", "degt", "dp3") for i in range(3))
+# fuel flows, as fractions of the steady one, at which N2's rate is tabulated (speeds held): the
+# large-signal response of a slam (AIR4548B 4.5.3.5: nonlinear torque integration)
+FUEL_RATIOS = (0.6, 1.4, 2.0)
+
+
+def add_parser(sub) -> None:
+    from ..engine_cli import guarded
+    ap = sub.add_parser("tf-generate", help="generate an engine's transfer-function model data "
+                        "from its aerothermo model", description=__doc__)
+    ap.add_argument("engine", metavar="ENGINE", help="an engine folder name under engines/")
+    ap.add_argument("--out", help="write here instead of ENGINE/tf.toml")
+    ap.set_defaults(func=guarded(main))
+
+
+def data_hash(folder: Path) -> str:
+    """sha256 over the engine folder's data files (not the generated tf.toml)."""
+    h = hashlib.sha256()
+    for f in sorted(folder.iterdir()):
+        if f.is_file() and f.suffix == ".toml" and f.name != "tf.toml":
+            h.update(f.name.encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def baselines(at, progress=None) -> list[dict]:
+    """One dict of corrected curves per grid node (altitude, Mach), ordered alt-major."""
+    nodes = []
+    total = len(ALT_FT) * len(MACH)
+    for a in ALT_FT:
+        for m in MACH:
+            nodes.append(_node(at, a, m))
+            if progress:
+                progress(len(nodes), total)
+    return nodes
+
+
+def _node(at, alt_ft: float, mach: float) -> dict:
+    fc = flight_condition(alt_ft, mach, 0.0, at.p.inlet_recovery)
+    th = fc.t2_degR / T_SL_DEGR
+    de = fc.p2_psia / P_SL_PSIA
+    pts = []
+    for lev in LEVERS:
+        inp = EngineInputs(lev, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+        s, o = at.initial_state(inp)
+        # each spool's own time constant: its speed perturbed, fuel and the other speed held
+        d1 = held(at, s._replace(n1_rpm=s.n1_rpm * (1.0 + SPEED_STEP)), inp)
+        d2 = held(at, s._replace(n2_rpm=s.n2_rpm * (1.0 + SPEED_STEP)), inp)
+        tau_n1 = -SPEED_STEP * s.n1_rpm / d1.n1dot_rpm_s
+        tau_n2 = -SPEED_STEP * s.n2_rpm / d2.n2dot_rpm_s
+        table = fuel_table(at, s, o, inp, th, de)
+        # N2's rate per % of N1 (a lagging fan feeds the core less: the coupling of Eq. 10's lags)
+        dn1c = 100.0 * SPEED_STEP * s.n1_rpm / at.p.n1_design_rpm / math.sqrt(th)
+        table["n2dot_n1"] = 100.0 * d1.n2dot_rpm_s / at.p.n2_design_rpm / math.sqrt(th) / dn1c
+        # and P3 and EGT per % of N1 (the booster's pressure feeds the core)
+        table["p3_n1"] = (d1.p3_psia - o.p3_psia) / de / dn1c
+        table["egt_n1"] = (d1.t45_degR - o.t45_degR) / th / dn1c
+        # the burner metal colder than steady (as after a slam) takes heat from the gas: N2's
+        # rate and EGT per degree of metal temperature, speeds and fuel held (the TM lag of Eq. 10)
+        dm = held(at, s._replace(tm_burner_degR=s.tm_burner_degR - METAL_STEP_DEGR), inp)
+        table["n2dot_tm"] = -100.0 * dm.n2dot_rpm_s / at.p.n2_design_rpm / math.sqrt(th) \
+            / (METAL_STEP_DEGR / th)
+        table["egt_tm"] = -(dm.t45_degR - o.t45_degR) / th / (METAL_STEP_DEGR / th)
+        core = 1.0 / (1.0 + o.bpr)
+        ram_v = fc.v0_ft_s / G_LBM_FT_PER_LBF_S2
+        pts.append(dict(
+            wf=o.wf_pph, wfc=o.wf_pph / (de * math.sqrt(th)),
+            n1c=o.n1_pct / math.sqrt(th), n2c=o.n2_pct / math.sqrt(th),
+            fg_core=(o.thrust_core_lbf + o.w2_lbm_s * core * ram_v) / de,
+            fg_bypass=(o.thrust_bypass_lbf + o.w2_lbm_s * (1.0 - core) * ram_v) / de,
+            w2c=o.w2_lbm_s * math.sqrt(th) / de, core_frac=core,
+            egt=o.t45_degR / th, p3=o.p3_psia / de, tm=s.tm_burner_degR / th,
+            tau_n1=tau_n1, tau_n2=tau_n2, **table,
+            ))
+    # levers below the idle governor's reach give the same point: keep a strictly rising fuel
+    curve = [pts[0]]
+    for p in pts[1:]:
+        if p["wfc"] > curve[-1]["wfc"] * 1.002:
+            curve.append(p)
+    if len(curve) < 3:
+        raise ConfigError(f"{at.p.name}: fewer than 3 distinct steady points at {alt_ft:g} ft "
+                          f"M{mach:g}")
+    out = {k: [] for k in FIELDS}
+    for p in curve:
+        for key in ("tau_n1", "tau_n2"):
+            if not 0.0 < p[key] < 60.0:
+                raise ConfigError(f"{at.p.name}: {key} = {p[key]:.3g} s at {alt_ft:g} ft "
+                                  f"M{mach:g}: the spool is not stable there")
+            out[key].append(p[key])
+        for k in ("wfc", "n1c", "n2c", "fg_core", "fg_bypass", "w2c", "core_frac", "egt", "p3",
+                  "tm"):
+            out[k].append(p[k])
+        for k in FIELDS[12:]:
+            out[k].append(p[k])
+    out["alt_ft"], out["mach"] = alt_ft, mach
+    return out
+
+
+def held(at, s, inp, tol: float = 1e-9):
+    """The balanced cycle at the state's speeds, fuel and metal temperature, with the turbine loss
+    guesses (the model's use-before-calculated quantities) also at their fixed point, as they are
+    a few steps into any transient: the outputs and both spool rates."""
+    from ..cycle.turbofan import _inverse
+    x, hl_h, hl_l = s.x, s.hl_hpt, s.hl_lpt
+    for _ in range(60):
+        for _ in range(30):
+            jac, ev = at.jacobian(x, s.n1_rpm, s.n2_rpm, s.wf_pph, s.tm_burner_degR, hl_h, hl_l,
+                                  s.idx_hpt, s.idx_lpt, inp)
+            if ev.out.residual_max < tol:
+                break
+            x = tuple((np.array(x) - _inverse(jac) @ np.array(ev.err)).tolist())
+        else:
+            raise RuntimeError("balance did not converge")
+        if abs(ev.hl_hpt - hl_h) < 1e-10 and abs(ev.hl_lpt - hl_l) < 1e-10:
+            return ev.out
+        hl_h, hl_l = ev.hl_hpt, ev.hl_lpt
+    raise RuntimeError("turbine loss guesses did not converge")
+
+
+def fuel_table(at, s, o, inp, th: float, de: float) -> dict:
+    """With both speeds held and the fuel at FUEL_RATIOS times the steady fuel: N2's and N1's
+    corrected rates (%/s) and the changes of gross thrust, EGT and P3 (corrected) from the steady values.
+    Where the cycle cannot be balanced that far off its steady state (off its maps), each value
+    continues the line through the nearer ratios."""
+    n2d = at.p.n2_design_rpm
+    rows = []
+    for q in FUEL_RATIOS:
+        try:
+            with np.errstate(all="ignore"):
+                r = held(at, s._replace(wf_pph=s.wf_pph * q), inp)
+            v = (100.0 * r.n2dot_rpm_s / n2d / math.sqrt(th),
+                 100.0 * r.n1dot_rpm_s / at.p.n1_design_rpm / math.sqrt(th),
+                 (r.thrust_lbf - o.thrust_lbf) / de, (r.t45_degR - o.t45_degR) / th,
+                 (r.p3_psia - o.p3_psia) / de)
+            v = tuple(float(x) for x in v)
+            if not all(math.isfinite(x) for x in v):
+                raise ValueError
+        except (RuntimeError, ValueError, TypeError, ZeroDivisionError, OverflowError):
+            v = None
+        rows.append(v)
+    pts = [(1.0, (0.0,) * 5)] + [(q, v) for q, v in zip(FUEL_RATIOS, rows) if v]
+    pts.sort()
+    for k, (q, v) in enumerate(zip(FUEL_RATIOS, rows)):
+        if v is None:                     # linear through the two nearest good points
+            (qa, va), (qb, vb) = sorted(pts, key=lambda p: abs(p[0] - q))[:2]
+            rows[k] = tuple(a + (q - qa) * (b - a) / (qb - qa) for a, b in zip(va, vb))
+    out = {}
+    for j, name in enumerate(("n2dot", "n1dot", "dfg", "degt", "dp3")):
+        for i in range(3):
+            out[f"{name}_q{i}"] = rows[i][j]
+    return out
+
+
+def write_toml(path: Path, nodes: list[dict], provenance: dict) -> None:
+    lines = ["# Transfer-function model data, generated by `python -m plugin tf-generate` from the",
+             "# engine's aerothermo model (plugin/tf/generate.py). Do not edit: regenerate.",
+             "# Corrected values: wfc = Wf / (delta2 sqrt(theta2)) pph; n1c, n2c = N / sqrt(theta2) %;",
+             "# fg_* = gross thrust / delta2 lbf; w2c = W2 sqrt(theta2) / delta2 lbm/s, core_frac its",
+             "# core share; egt = T45 / theta2, tm = burner metal / theta2 degR;",
+             "# p3 / delta2 psia; tau_* s; n2dot_* = N2c rate %/s at 0.6, 1.4, 2.0 x the steady fuel; d_* =",
+             "# d(output)/d(wfc) at constant speeds.", "",
+             "[provenance]"]
+    for k, v in provenance.items():
+        lines.append(f'{k} = "{v}"')
+    lines += ["", "[grid]", f"alt_ft = {list(ALT_FT)}", f"mach = {list(MACH)}", ""]
+    for nd in nodes:
+        lines.append("[[node]]")
+        lines.append(f"alt_ft = {nd['alt_ft']!r}")
+        lines.append(f"mach = {nd['mach']!r}")
+        for k in FIELDS:
+            lines.append(f"{k} = [{', '.join(f'{v:.10g}' for v in nd[k])}]")
+        lines.append("")
+    path.write_text("\n".join(lines))
+
+
+def main(args) -> int:
+    from ..engines import load_engine, resolve_engine_dir
+    folder = resolve_engine_dir(args.engine)
+    eng = load_engine(folder)
+    at = getattr(eng, "full", eng)
+    if at.kind != "turbofan":
+        raise ConfigError(f"tf-generate {args.engine}: transfer-function models are generated for "
+                          f"turbofan engines; {at.p.name} is a {at.kind}")
+    t0 = time.perf_counter()
+    show = sys.stderr.isatty()
+
+    def progress(k, n):
+        if show:
+            bar = "#" * (30 * k // n)
+            print(f"\r  [{bar:<30}] {k}/{n} flight conditions", end="", file=sys.stderr)
+        elif k % 5 == 0 or k == n:
+            print(f"  {k}/{n} flight conditions", file=sys.stderr)
+
+    nodes = baselines(at, progress)
+    if show:
+        print(file=sys.stderr)
+    prov = dict(generator="plugin.tf.generate", generator_version=GENERATOR_VERSION,
+                engine=at.p.name, engine_data_sha256=data_hash(folder),
+                date=datetime.date.today().isoformat())
+    out = Path(args.out) if args.out else folder / "tf.toml"
+    write_toml(out, nodes, prov)
+    print(f"{out}: {len(nodes)} flight conditions x up to {len(LEVERS)} power settings in "
+          f"{time.perf_counter() - t0:.1f} s")
+    return 0

@@ -1,0 +1,425 @@
+"""Transfer-function (TF) engine model, AIR4548B 4.5, generated from the aerothermo turbofan.
+
+Steady-state baselines: corrected outputs against corrected fuel flow on a grid of flight conditions
+(ENGINE/tf.toml, written by plugin/tf/generate.py). Transients: N2 lags its baseline at the current
+fuel flow and N1 its baseline at the lagged N2 (AIR4548B Eq. 9/10 lags, discretised by Eq. 19 so
+that the response does not depend on the update rate), time constants scheduled on corrected N2
+(the match parameter). Thrust, EGT and P3 follow their baselines at the lagged speeds (thrust on N1, the others
+on N2) plus their direct response to the fuel flow's departure from the steady fuel at those speeds:
+Eq. 9's lead in state form, Y = Y_ss(N) + D (Wf - Wf_ss(N)), whose lead/lag ratio is D over the
+baseline slope. The burner metal temperature lags its baseline with the heat-soak time constant.
+The same EEC as the aerothermo engine sits in front (plugin/control/fadec.py).
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+from ..config import ConfigError, open_section
+from ..interfaces import EngineInputs
+from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
+from .generate import FIELDS
+
+
+@dataclass(frozen=True, slots=True)
+class Curve:
+    """One flight condition's baselines (arrays over its steady points; plugin/tf/generate.py)."""
+    wfc: tuple
+    n1c: tuple
+    n2c: tuple
+    fg_core: tuple
+    fg_bypass: tuple
+    w2c: tuple
+    core_frac: tuple
+    egt: tuple
+    p3: tuple
+    tm: tuple
+    tau_n1: tuple
+    tau_n2: tuple
+    n2dot_n1: tuple
+    p3_n1: tuple
+    egt_n1: tuple
+    n2dot_tm: tuple
+    egt_tm: tuple
+    n2dot_q0: tuple
+    n2dot_q1: tuple
+    n2dot_q2: tuple
+    n1dot_q0: tuple
+    n1dot_q1: tuple
+    n1dot_q2: tuple
+    dfg_q0: tuple
+    dfg_q1: tuple
+    dfg_q2: tuple
+    degt_q0: tuple
+    degt_q1: tuple
+    degt_q2: tuple
+    dp3_q0: tuple
+    dp3_q1: tuple
+    dp3_q2: tuple
+
+
+# the quantities scheduled on N2, in the order _on_n2 returns them (indices used in step and _out)
+ON_N2 = ("tau_n1", "tau_n2", "n1c", "wfc", "egt", "p3", "tm", "n2dot_q0", "n2dot_q1", "n2dot_q2",
+         "dfg_q0", "dfg_q1", "dfg_q2", "degt_q0", "degt_q1", "degt_q2", "dp3_q0", "dp3_q1",
+         "dp3_q2", "n2dot_tm", "egt_tm", "n2dot_n1", "p3_n1", "egt_n1", "n1dot_q0", "n1dot_q1",
+         "n1dot_q2")
+
+
+def _direct(q: float, y0: float, y1: float, y2: float) -> float:
+    """A response tabulated at 0.6, 1.4 and 2 times the steady fuel (zero at 1), at ratio q:
+    piecewise linear, the end pieces continued."""
+    if q >= 1.4:
+        return y1 + (q - 1.4) / 0.6 * (y2 - y1)
+    if q >= 1.0:
+        return (q - 1.0) / 0.4 * y1
+    return (1.0 - q) / 0.4 * y0
+
+
+def _seg(xs, x):
+    """Segment index and fraction of x in the increasing xs. Beyond the ends the end segments
+    extend linearly, by at most one segment: flight conditions between grid nodes put idle (each
+    node's first point) and maximum a little outside some nodes' curves."""
+    i = bisect_right(xs, x) - 1
+    n = len(xs) - 2
+    i = 0 if i < 0 else n if i > n else i
+    f = (x - xs[i]) / (xs[i + 1] - xs[i])
+    return i, (-1.0 if f < -1.0 else 2.0 if f > 2.0 else f)
+
+
+def _at(ys, i, f):
+    return ys[i] + f * (ys[i + 1] - ys[i])
+
+
+@dataclass(frozen=True, slots=True)
+class TFParams:
+    name: str
+    native_dt_s: float
+    inlet_recovery: float
+    alt_ft: tuple
+    mach: tuple
+    nodes: tuple            # Curve per (alt, Mach), alt-major
+    rows_n2: tuple          # per node, per point: the ON_N2 values (one interpolation for all)
+    control: object         # the aerothermo engine's EEC
+    n1_design_rpm: float
+    n2_design_rpm: float
+    lever_default: float
+    input_ranges: tuple
+    bleed_max_frac: float
+    offtake_max_hp: float
+    soak_tau_s: float       # heat-soak time constant of the burner metal at idle
+    provenance: tuple
+
+
+class TFState(NamedTuple):
+    n1c: float              # corrected speeds, % (the lag states)
+    n2c: float
+    x1: float               # the lags' last inputs (Eq. 19 interpolates the input over a step)
+    x2: float
+    tmc: float              # burner metal temperature / theta2
+    xtm: float
+    wf_pph: float
+    ctrl_ru: float
+    n1dot_rpm_s: float
+    n2dot_rpm_s: float
+    p3_psia: float
+    egt_degR: float
+    ctrl_elapsed_s: float
+    last_out: object = None
+
+
+class TFOutputs(NamedTuple):
+    lever: float
+    phase: str
+    n1_rpm: float
+    n2_rpm: float
+    n1_pct: float
+    n2_pct: float
+    n1dot_rpm_s: float
+    n2dot_rpm_s: float
+    wf_pph: float
+    p3_psia: float
+    t45_degR: float
+    thrust_core_lbf: float
+    thrust_bypass_lbf: float
+    thrust_lbf: float
+    tm_burner_degR: float
+    off_map: bool
+    starter_engaged: bool = False
+    lit: bool = True
+
+    @property
+    def egt_degR(self) -> float:
+        return self.t45_degR
+
+    @property
+    def fuel_flow_pph(self) -> float:
+        return self.wf_pph
+
+
+def lag19(y_prev: float, x: float, x_prev: float, tau: float, dt: float) -> float:
+    """First-order lag over one step with the input varying linearly across it (AIR4548B Eq. 19):
+    exact for a ramp, so consistent across update rates."""
+    e = math.exp(-dt / tau)
+    c = tau / dt * (1.0 - e)
+    return y_prev * e + x * (1.0 - c) + x_prev * (c - e)
+
+
+class TFEngine:
+    kind = "turbofan-tf"
+    spools = 2
+    takes_offtake = True
+    extra_columns = ("n1_rpm", "n2_rpm", "n1dot_rpm_s", "n2dot_rpm_s", "p3_psia", "t45_degR",
+                     "thrust_core_lbf", "thrust_bypass_lbf", "tm_burner_degR", "off_map")
+    lever_range = (0.0, 1.0)
+
+    def __init__(self, params: TFParams, at) -> None:
+        self.p = params
+        self.at = at                      # the aerothermo engine it was generated from
+
+    lever_default = property(lambda self: self.p.lever_default)
+
+    def lever_from_throttle(self, t):
+        return t
+
+    def throttle_from_lever(self, lever):
+        return lever
+
+    def clamp_inputs(self, inp: EngineInputs):
+        return self.at.clamp_inputs(inp)
+
+    # ------------------------------------------------------------- flight condition
+    def _weights(self, inp: EngineInputs):
+        """The four grid nodes around this flight condition and their bilinear weights."""
+        p = self.p
+        pr = inp.p2_psia / p.inlet_recovery / inp.pamb_psia
+        mach = math.sqrt(max(5.0 * (pr ** (2.0 / 7.0) - 1.0), 0.0)) if pr > 1.0 else 0.0
+        r = inp.pamb_psia / P_SL_PSIA
+        alt = (1.0 - r ** 0.190263) / 6.87559e-6 if r > 0.2234 else \
+            36089.24 + math.log(0.2234 / r) / 4.80634e-5
+        ia, fa = _seg(p.alt_ft, alt)
+        fa = 0.0 if fa < 0.0 else 1.0 if fa > 1.0 else fa
+        im, fm = _seg(p.mach, mach)
+        fm = 0.0 if fm < 0.0 else 1.0 if fm > 1.0 else fm
+        nm = len(p.mach)
+        k = ia * nm + im
+        return ((k, (1 - fa) * (1 - fm)), (k + 1, (1 - fa) * fm), (k + nm, fa * (1 - fm)),
+                (k + nm + 1, fa * fm))
+
+    def _on_n2(self, w, n2c):
+        """Everything scheduled on corrected N2 (ON_N2 order): time constants, steady N1, fuel,
+        EGT, P3, metal temperature and the direct-response tables."""
+        acc = None
+        nodes = self.p.nodes
+        rows = self.p.rows_n2
+        for k, wt in w:
+            if wt == 0.0:
+                continue
+            i, f = _seg(nodes[k].n2c, n2c)
+            r0, r1 = rows[k][i], rows[k][i + 1]
+            if acc is None:
+                acc = [wt * (a + f * (b - a)) for a, b in zip(r0, r1)]
+            else:
+                acc = [x + wt * (a + f * (b - a)) for x, a, b in zip(acc, r0, r1)]
+        return acc
+
+    def _on_n1(self, w, n1c):
+        """Gross thrusts, airflow and its core share, scheduled on corrected N1."""
+        fc = fb = w2 = cf = 0.0
+        for k, wt in w:
+            c = self.p.nodes[k]
+            i, f = _seg(c.n1c, n1c)
+            fc += wt * _at(c.fg_core, i, f)
+            fb += wt * _at(c.fg_bypass, i, f)
+            w2 += wt * _at(c.w2c, i, f)
+            cf += wt * _at(c.core_frac, i, f)
+        return fc, fb, w2, cf
+
+    def _n2_at_fuel(self, w, wfc):
+        n2 = 0.0
+        for k, wt in w:
+            c = self.p.nodes[k]
+            i, f = _seg(c.wfc, wfc)
+            n2 += wt * _at(c.n2c, i, f)
+        return n2
+
+    # ------------------------------------------------------------- interface
+    def initial_state(self, inp: EngineInputs, *, running: bool = True, **kw):
+        """Steady state solved directly on the baselines: the fuel flow at which the EEC's
+        governing loop is nulled (the loop its min/max selection admits there), by bisection."""
+        if not running:
+            raise ValueError(f"{self.p.name}: a TF engine at rest runs in its full-range wrapper")
+        c = self.p.control
+        n1d, n2d = self.p.n1_design_rpm, self.p.n2_design_rpm
+        last = None
+        for loop in c.steady_loops():
+            lo, hi = c.wf_min_pph, c.wf_max_pph
+            e_lo = c.steady_error(loop, inp, self.state_at(inp, lo)[1], n1d, n2d)
+            e_hi = c.steady_error(loop, inp, self.state_at(inp, hi)[1], n1d, n2d)
+            if e_lo * e_hi > 0.0:
+                continue                        # this loop cannot be nulled here
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                e = c.steady_error(loop, inp, self.state_at(inp, mid)[1], n1d, n2d)
+                if (e > 0.0) == (e_lo > 0.0):
+                    lo, e_lo = mid, e
+                else:
+                    hi = mid
+            s, out = self.state_at(inp, 0.5 * (lo + hi))
+            last = (s, out)
+            if c.steady_admissible(loop, inp, out, n1d, n2d):
+                return s, out
+        if last is None:
+            raise RuntimeError(f"{self.p.name}: no steady state at {inp}")
+        return last
+
+    def state_at(self, inp: EngineInputs, wf_pph: float, n1c=None, n2c=None, tmc=None):
+        """The TF state at fuel flow wf_pph, steady (speeds None) or with the given corrected
+        speeds and metal temperature (initialising from another model's state)."""
+        th = inp.t2_degR / T_SL_DEGR
+        de = inp.p2_psia / P_SL_PSIA
+        w = self._weights(inp)
+        wfc = wf_pph / (de * math.sqrt(th))
+        x2 = self._n2_at_fuel(w, wfc)
+        n2c = x2 if n2c is None else n2c
+        b2 = self._on_n2(w, n2c)
+        x1 = b2[2]
+        n1c = x1 if n1c is None else n1c
+        tmc = b2[6] if tmc is None else tmc
+        out = self._out(inp, th, de, wfc, wf_pph, n1c, n2c, 0.0, 0.0, tmc, b2,
+                        self._on_n1(w, n1c))
+        s = TFState(n1c, n2c, x1, x2, tmc, b2[6], wf_pph, wf_pph / out.p3_psia, 0.0, 0.0,
+                    out.p3_psia, out.t45_degR, 0.0, out)
+        return s, out
+
+    def step(self, s: TFState, inp: EngineInputs, dt_s: float):
+        """One step; a step longer than the EEC's frame is split into equal substeps, as the
+        aerothermo engine does, so that the control acts on its own frame at any host rate."""
+        per = self.p.control.sample_period_s
+        if dt_s > per * (1.0 + 1e-9):
+            n = math.ceil(dt_s / per - 1e-9)
+            for _ in range(n):
+                s, out = self._step(s, inp, dt_s / n)
+            return s, out
+        return self._step(s, inp, dt_s)
+
+    def _step(self, s: TFState, inp: EngineInputs, dt_s: float):
+        p = self.p
+        c = p.control
+        elapsed = s.ctrl_elapsed_s + dt_s
+        wf, ru = s.wf_pph, s.ctrl_ru
+        th = inp.t2_degR / T_SL_DEGR
+        rth = math.sqrt(th)
+        if elapsed >= c.sample_period_s - 1e-9:                # the EEC on its own frame
+            n1 = s.n1c * rth * p.n1_design_rpm / 100.0
+            n2 = s.n2c * rth * p.n2_design_rpm / 100.0
+            wf, ru = c.step(inp, elapsed, n1, n2, s.n1dot_rpm_s, s.n2dot_rpm_s, s.p3_psia,
+                            s.egt_degR, ru, p.n1_design_rpm, p.n2_design_rpm)
+            elapsed = 0.0
+        de = inp.p2_psia / P_SL_PSIA
+        w = self._weights(inp)
+        wfc = wf / (de * rth)
+        # N2 lags a target: its speed plus the rate that the fuel's departure from the steady fuel
+        # at that speed gives it (the aerothermo model's rates at 0.6, 1.4 and 2 times the steady
+        # fuel, speeds held) times its time constant: for small departures the baseline at the
+        # fuel flow (Eq. 9's lag), for the large ones of a slam the aerothermo acceleration.
+        # N1 lags its baseline at the lagged N2 (Eq. 10). Eq. 19 discretises both lags; the time
+        # constants are scheduled on corrected N2 (the match parameter).
+        b0 = self._on_n2(w, s.n2c)
+        t1, t2 = b0[0], b0[1]
+        x2 = s.n2c + t2 * (_direct(wfc / b0[3], b0[7], b0[8], b0[9])
+                           + b0[19] * (s.tmc - b0[6])       # metal colder than steady: slower
+                           + b0[21] * (s.n1c - b0[2]))      # fan behind its steady speed: slower
+        n2c = lag19(s.n2c, x2, s.x2, t2, dt_s)
+        b2 = self._on_n2(w, n2c)
+        # N1 lags its baseline at the lagged N2, moved by the rate the fuel's departure gives it
+        x1 = b2[2] + t1 * _direct(wfc / b2[3], b2[24], b2[25], b2[26])
+        n1c = lag19(s.n1c, x1, s.x1, t1, dt_s)
+        tmc = lag19(s.tmc, b2[6], s.xtm, p.soak_tau_s, dt_s)
+        n1dot = (n1c - s.n1c) * rth * p.n1_design_rpm / 100.0 / dt_s
+        n2dot = (n2c - s.n2c) * rth * p.n2_design_rpm / 100.0 / dt_s
+        out = self._out(inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2,
+                        self._on_n1(w, n1c))
+        new = TFState(n1c, n2c, x1, x2, tmc, b2[6], wf, ru, n1dot, n2dot, out.p3_psia,
+                      out.t45_degR, elapsed, out)
+        return new, out
+
+    def _out(self, inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1):
+        p = self.p
+        fc, fb, w2c, cf = b1
+        q = wfc / b2[3]                   # fuel over the steady fuel at these speeds
+        dn1 = n1c - b2[2]                 # fan speed off its steady value at this N2
+        dfg = _direct(q, b2[10], b2[11], b2[12])
+        degt = _direct(q, b2[13], b2[14], b2[15])
+        dp3 = _direct(q, b2[16], b2[17], b2[18])
+        # net thrust: gross (the direct part of its response rides on the core) less the ram
+        # drag of the airflow, computed, not tabulated (a small difference of large numbers)
+        ram = w2c * de / math.sqrt(th) * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
+        f_core = (fc + dfg) * de - ram * cf
+        f_byp = fb * de - ram * (1.0 - cf)
+        rth = math.sqrt(th)
+        return TFOutputs(
+            inp.lever, "run", n1c * rth * p.n1_design_rpm / 100.0,
+            n2c * rth * p.n2_design_rpm / 100.0, n1c * rth, n2c * rth, n1dot, n2dot, wf,
+            (b2[5] + dp3 + b2[22] * dn1) * de,
+            (b2[4] + degt + b2[20] * (tmc - b2[6]) + b2[23] * dn1) * th, f_core, f_byp,
+            f_core + f_byp,
+            tmc * th, False)
+
+
+def load_tf(folder: Path, at) -> TFEngine:
+    """The TF model of an engine folder: its tf.toml and the aerothermo engine at."""
+    path = folder / "tf.toml"
+    if not path.is_file():
+        raise ConfigError(f"{path}: no transfer-function data; generate it with "
+                          f"`python -m plugin tf-generate {folder.name}`")
+    top = open_section(path)
+    prov = top.section("provenance")
+    provenance = tuple((k, prov.take_str(k)) for k in list(prov.data))
+    prov.finish()
+    from .generate import data_hash
+    if dict(provenance).get("engine_data_sha256") != data_hash(folder):
+        raise ConfigError(f"{path}: generated from other engine data than {folder}'s now; "
+                          f"regenerate with `python -m plugin tf-generate {folder.name}`")
+    grid = top.section("grid")
+    alts = grid.take_floats("alt_ft", min_len=2, increasing=True)
+    machs = grid.take_floats("mach", min_len=2, increasing=True)
+    grid.finish()
+    raw = top._raw("node")
+    if not isinstance(raw, list) or len(raw) != len(alts) * len(machs):
+        raise top.fail("node", f"expected {len(alts) * len(machs)} [[node]] tables")
+    from ..config import Section
+    nodes = []
+    for k, d in enumerate(raw):
+        s = Section(path, d, f"node[{k}].")
+        a, m = s.take_float("alt_ft"), s.take_float("mach")
+        if (a, m) != (alts[k // len(machs)], machs[k % len(machs)]):
+            raise s.fail("alt_ft", "nodes must run alt-major over the grid")
+        arrays = {f: s.take_floats(f, min_len=3) for f in FIELDS}
+        n = len(arrays["wfc"])
+        for f in ("wfc", "n1c", "n2c"):
+            if len(arrays[f]) != n or any(y <= x for x, y in zip(arrays[f], arrays[f][1:])):
+                raise s.fail(f, "must have one value per point and increase strictly")
+        if any(t <= 0.0 for t in arrays["tau_n1"] + arrays["tau_n2"]):
+            raise s.fail("tau_n1", "time constants must be positive")
+        s.finish()
+        nodes.append(Curve(**arrays))
+    top.finish()
+    ap = at.p
+    s_idle, o_idle = at.initial_state(EngineInputs(0.0, P_SL_PSIA * ap.inlet_recovery, T_SL_DEGR,
+                                                   P_SL_PSIA, 0.0))
+    w31 = o_idle.w2_lbm_s / (1.0 + o_idle.bpr) * (1.0 - ap.hpt_cooling_frac - ap.lpt_cooling_frac)
+    soak_tau = ap.soak_metal_capacity_btu_degR / (ap.soak_h_gain * w31)
+    params = TFParams(
+        name=ap.name + " (transfer-function model)", native_dt_s=ap.native_dt_s,
+        inlet_recovery=ap.inlet_recovery, alt_ft=alts, mach=machs,
+        nodes=tuple(nodes),
+        rows_n2=tuple(tuple(zip(*(getattr(c, f) for f in ON_N2))) for c in nodes),
+        control=ap.control, n1_design_rpm=ap.n1_design_rpm, n2_design_rpm=ap.n2_design_rpm,
+        lever_default=ap.lever_default, input_ranges=ap.input_ranges,
+        bleed_max_frac=ap.bleed_max_frac, offtake_max_hp=ap.offtake_max_hp, soak_tau_s=soak_tau,
+        provenance=provenance)
+    return TFEngine(params, at)
