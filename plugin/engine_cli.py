@@ -31,7 +31,12 @@ def add_parser(sub) -> None:
                         description=__doc__)
     ap.add_argument("engine", metavar="ENGINE",
                     help="a folder name under engines/ (e.g. gexx) or a path to an engine folder")
-    ap.add_argument("--model", choices=("aerothermo", "tf"), default="aerothermo")
+    ap.add_argument("--model", choices=("aerothermo", "tf", "auto"), default="aerothermo",
+                    help="aerothermo (default), tf (transfer-function), or auto: the model whose "
+                         "step, measured on this host at the start, fits --budget-ms with 50 %% "
+                         "margin (aerothermo if it does)")
+    ap.add_argument("--budget-ms", type=float, dest="budget_ms",
+                    help="time allowed per engine step, with --model auto")
     ap.add_argument("--alt-ft", type=float)
     ap.add_argument("--mach", type=float)
     ap.add_argument("--disa-degR", type=float, dest="disa_degR")
@@ -169,7 +174,9 @@ def guarded(run):
 
 
 def run(args) -> int:
-    model = load_engine(args.engine, model=args.model)
+    if (args.budget_ms is not None) != (args.model == "auto"):
+        raise UsageError("--model auto and --budget-ms go together")
+    model = load_engine(args.engine, model="aerothermo" if args.model == "auto" else args.model)
     dt = model.p.native_dt_s if args.dt is None else args.dt
     if not (math.isfinite(dt) and 1e-4 <= dt <= 0.1):
         raise UsageError(f"--dt {dt}: must be between 0.0001 and 0.1 s")
@@ -196,6 +203,15 @@ def run(args) -> int:
             raise UsageError(f"--at {ev.time_s:g} {ev.key}={ev.value:g}: {model.p.name} has no "
                              "low-speed data (lowspeed.toml): no start, shutdown or windmill")
     base, where = ambient_inputs(args, model)
+    if args.model == "auto":
+        from .propulsion import Propulsion
+        try:
+            prop = Propulsion([args.engine], "auto", args.budget_ms,
+                              report=lambda m: print(m, file=sys.stderr))
+            prop.calibrate([clamp(model, replace(base, lever=model.lever_default))], dt)
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+        model = prop.engine(0)
     # at rest the fuel lever is at cutoff until an event opens it
     inp = replace(base, lever=model.lever_default, cutoff=args.init == "off")
     # events at or before the first step's start set the initial condition

@@ -7,6 +7,7 @@ autopilot and recordings come with their issues.
 
 from __future__ import annotations
 
+import argparse
 import csv
 import sys
 import time
@@ -17,7 +18,8 @@ from pathlib import Path
 from .atmosphere import engine_face
 from .bridge import AIRCRAFT_OUTPUTS, ENGINE_OUTPUTS, Bridge, unknown_plugin_properties
 from .config import open_section
-from .engines import REPO_ROOT, load_engine
+from .engines import REPO_ROOT
+from .propulsion import Propulsion
 from .engine_cli import UsageError, fmt, guarded
 from .interfaces import EngineInputs
 
@@ -27,7 +29,15 @@ AIRCRAFT_DIR = REPO_ROOT / "aircraft"
 def add_parser(sub) -> None:
     ap = sub.add_parser("fly", help="fly a JSBSim runscript with the plug-in's engines")
     ap.add_argument("script", metavar="SCRIPT", help="a JSBSim runscript (any path)")
-    ap.add_argument("--model", choices=("auto", "aerothermo", "tf"), default="aerothermo")
+    ap.add_argument("--model", choices=("auto", "aerothermo", "tf"), default=None,
+                    help="engine model: aerothermo, transfer-function, or auto: chosen per engine "
+                         "by the frame budget (--budget-ms) and watched in flight; default: "
+                         "the installation's [propulsion] model, else aerothermo")
+    ap.add_argument("--budget-ms", type=float, dest="budget_ms",
+                    help="engine work allowed per frame, all engines together (with --model auto)")
+    ap.add_argument("--test-slow-after", type=float, metavar="S", help=argparse.SUPPRESS)
+    ap.add_argument("--test-slow-us", type=float, default=0.0, metavar="US",
+                    help=argparse.SUPPRESS)      # test hook: each aerothermo step takes US longer
     ap.add_argument("--csv", metavar="PATH|-", help="write every ICD output as CSV")
     ap.add_argument("--every", type=int, default=1, help="write every Nth frame")
     ap.add_argument("--realtime", action="store_true", help="pace the flight to the wall clock")
@@ -49,6 +59,8 @@ class Installation:
     aircraft: str
     engine_types: tuple[str, ...]
     feed_tanks: tuple[int, ...]
+    model: str = "aerothermo"         # [propulsion] model: aerothermo, tf or auto
+    budget_ms: float | None = None    # [propulsion] budget_ms: engine work per frame (auto)
 
 
 def load_installation(aircraft: str) -> Installation:
@@ -69,8 +81,14 @@ def load_installation(aircraft: str) -> Installation:
         tanks.append(int(sec.take_float("feed_tank", 0, 100)))
         sec.finish()
     top._used.add("engine")
+    model, budget = "aerothermo", None
+    if top.has("propulsion"):
+        ps = top.section("propulsion")
+        model = ps.take_str("model", ("aerothermo", "tf", "auto"))
+        budget = ps.take_float("budget_ms", 0.001, 1000.0) if ps.has("budget_ms") else None
+        ps.finish()
     top.finish()
-    return Installation(aircraft, tuple(types), tuple(tanks))
+    return Installation(aircraft, tuple(types), tuple(tanks), model, budget)
 
 
 def read_script(script: Path) -> tuple[str, list[str]]:
@@ -95,21 +113,30 @@ def run(args) -> int:
     import os
     os.environ.setdefault("JSBSIM_DEBUG", "0")    # no banner on stdout (the CSV may go there)
     import jsbsim
-    if args.model == "auto":
-        raise UsageError("--model auto: the choice of model by frame budget is not available yet; "
-                         "give --model aerothermo or --model tf")
     script = Path(args.script).resolve()
     if not script.is_file():
         raise UsageError(f"{args.script}: no such runscript")
     aircraft, names = read_script(script)
     inst = load_installation(aircraft)
+    args.model = args.model or inst.model
+    if args.budget_ms is None:
+        args.budget_ms = inst.budget_ms
+    elif args.model != "auto":
+        raise UsageError("--budget-ms goes with --model auto")
     unknown = unknown_plugin_properties(names, len(inst.engine_types))
     if unknown:
         raise UsageError(f"{script}: property {unknown[0]} is not in the interface "
                          "(docs/ICD.md lists the plug-in's properties)")
-    models = {t: load_engine(t, model=args.model) for t in set(inst.engine_types)}
-    code = MODEL_CODES[args.model]
-    engines = [models[t] for t in inst.engine_types]
+    slow = None
+    if args.test_slow_after is not None:
+        after, extra = args.test_slow_after, args.test_slow_us * 1e-6
+        slow = lambda t: extra if t >= after else 0.0     # noqa: E731
+    try:
+        prop = Propulsion(list(inst.engine_types), args.model, args.budget_ms,
+                          report=lambda m: print(m, file=sys.stderr), slow_hook=slow)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    engines = [prop.engine(i) for i in range(len(inst.engine_types))]
     fdm = jsbsim.FGFDMExec(str(REPO_ROOT), None)
     fdm.set_debug_level(0)
     bridge = Bridge(fdm, list(inst.feed_tanks))
@@ -123,14 +150,21 @@ def run(args) -> int:
     states, outs = [None] * n, [None] * n
     if args.trim or bridge.trim_request.get_double_value() >= 0.5:
         _trim(fdm, bridge, engines, n)
-    for i, m in enumerate(engines):
-        thr, cutoff, starter, ign, set_running = bridge.commands(i)
-        if not set_running and not hasattr(m, "low"):
-            raise UsageError(f"engine {i}: set-running is 0, and {m.p.name} has no low-speed "
-                             "data (lowspeed.toml) to start from rest")
-        inp = _inputs(m, bridge.flight_condition(), thr, cutoff or not set_running, starter, ign)
-        states[i], outs[i] = m.initial_state(inp, running=set_running)
-        bridge.write(i, outs[i], code)
+    inputs = [None] * n
+    for calibrated in (False, True):
+        for i in range(n):
+            m = prop.engine(i)
+            thr, cutoff, starter, ign, set_running = bridge.commands(i)
+            if not set_running and not hasattr(m, "low"):
+                raise UsageError(f"engine {i}: set-running is 0, and {m.p.name} has no low-speed "
+                                 "data (lowspeed.toml) to start from rest")
+            inputs[i] = _inputs(m, bridge.flight_condition(), thr, cutoff or not set_running,
+                                starter, ign)
+            states[i], outs[i] = m.initial_state(inputs[i], running=set_running)
+            bridge.write(i, outs[i], prop.code(i))
+        if calibrated or args.model != "auto":
+            break
+        prop.calibrate(inputs, dt)                 # the models may change: initialise again
     writer = sink = None
     if args.csv:
         try:
@@ -164,7 +198,7 @@ def run(args) -> int:
     show = not args.quiet and sys.stderr.isatty()
     try:
         frame = _fly_loop(args, fdm, bridge, engines, states, outs, dt, burned, costs, slams,
-                          writer, recorder, last_cmd, last_phase, last_ap, show, wall0, code)
+                          writer, recorder, last_cmd, last_phase, last_ap, show, wall0, prop)
     except KeyboardInterrupt:
         interrupted = True
         frame = len(costs)
@@ -193,22 +227,25 @@ def run(args) -> int:
 
 
 def _fly_loop(args, fdm, bridge, engines, states, outs, dt, burned, costs, slams, writer,
-              recorder, last_cmd, last_phase, last_ap, show, wall0, code) -> int:
+              recorder, last_cmd, last_phase, last_ap, show, wall0, prop) -> int:
     n = len(engines)
     frame = 0
     starved = [False] * n
+    inputs = [None] * n
+    n_events = 0
     while True:
         t0 = time.perf_counter()
         t_now = fdm.get_sim_time()
         bridge.latch_autopilot()
         fc = bridge.flight_condition()
-        for i, m in enumerate(engines):
+        for i in range(n):
+            m = prop.engine(i)
             thr, cutoff, starter, ign, _ = bridge.commands(i)
             # an engine whose feed tank ran dry flames out: no fuel reaches it
-            inp = _inputs(m, fc, thr, cutoff or starved[i], starter, ign)
-            states[i], outs[i] = m.step(states[i], inp, dt)
+            inputs[i] = inp = _inputs(m, fc, thr, cutoff or starved[i], starter, ign)
+            states[i], outs[i] = prop.step(i, states[i], inp, dt, t_now)
             slams.record(i, t_now, thr, outs[i].thrust_lbf, outs[i].n1_pct)
-            bridge.write(i, outs[i], code)
+            bridge.write(i, outs[i], prop.code(i))
             want = outs[i].fuel_flow_pph / 3600.0 * dt
             got = bridge.burn(i, want)
             burned[i] += got
@@ -216,6 +253,13 @@ def _fly_loop(args, fdm, bridge, engines, states, outs, dt, burned, costs, slams
                 starved[i] = True
         costs.append(time.perf_counter() - t0)
         frame += 1
+        prop.watch(t_now, costs[-1], dt, states, inputs)
+        while n_events < len(prop.events):          # model changes: said and recorded
+            t_ev, msg = prop.events[n_events]
+            n_events += 1
+            print(f"t = {t_ev:.2f} s: {msg}", file=sys.stderr)
+            if recorder is not None:
+                recorder.event(t_ev, msg)
         if recorder is not None:
             _record(recorder, bridge, t_now, frame, args.record_every, outs, costs[-1],
                     last_cmd, last_phase, last_ap)
@@ -317,9 +361,6 @@ class SlamLog:
                 lines.append(f"  engine {i} {'acceleration' if up else 'deceleration'} at "
                              f"{t0:.2f} s: " + ", ".join(words))
         return lines
-
-
-MODEL_CODES = {"aerothermo": 0, "tf": 1}       # propulsion/engine[i]/model (docs/ICD.md)
 
 
 def _inputs(model, fc: tuple[float, float, float, float], throttle: float, cutoff: bool = False,

@@ -149,12 +149,6 @@ def test_fly_with_tf_engines_matches_the_aerothermo_take_off_roll():
     assert vg["tf"] == pytest.approx(vg["aerothermo"], rel=0.02)
 
 
-def test_model_auto_is_refused_until_it_exists():
-    proc = run_cli("fly", "--no-rerun", "--model", "auto",
-                   str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), check=False)
-    assert proc.returncode == 2 and "not available yet" in proc.stderr
-
-
 def test_tf_generate_writes_a_loadable_file(tmp_path):
     """The generator's command line (the whole grid takes about a minute: one run, to a copy)."""
     out = tmp_path / "tf.toml"

@@ -684,13 +684,15 @@ class TurbofanAdapter:
     @staticmethod
     def full_state(eng, inp: EngineInputs, s: FullRangeState):
         full = eng.full
-        fs, _ = full.initial_state(replace(inp, lever=0.0, starter=False, ignition=False))
         c = full.p.control
         wf = min(max(s.wf_pph, c.wf_min_pph), c.wf_max_pph)
-        return fs._replace(n1_rpm=s.n1_rpm, n2_rpm=s.n2_rpm, n1dot_rpm_s=s.n1dot_rpm_s,
-                           n2dot_rpm_s=s.n2dot_rpm_s, tm_burner_degR=s.tm_burner_degR,
-                           qpc_btu_s=s.qpc_btu_s, wf_pph=wf, ctrl_ru=wf / s.p3_psia,
-                           p3_psia=s.p3_psia, egt_degR=s.last_out.egt_degR)
+        # the ground-idle steady state as the starting point, the cycle balanced at these
+        # speeds, fuel and metal temperature
+        fs = eng.anchor["state"]._replace(n1_rpm=s.n1_rpm, n2_rpm=s.n2_rpm,
+                                          tm_burner_degR=s.tm_burner_degR, wf_pph=wf)
+        fs, out = full.rebalance(fs, inp)
+        # the EEC carries on from the fuel it has, against what it now measures
+        return fs._replace(ctrl_ru=wf / out.p3_psia, ctrl_elapsed_s=0.0)
 
     @staticmethod
     def offset(out, d_thrust, d_egt):

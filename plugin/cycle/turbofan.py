@@ -505,6 +505,40 @@ class TurbofanEngine:
             x = tuple((np.array(x) - _inverse(jac) @ np.array(ev.err)).tolist())
         raise RuntimeError(f"{self.p.name}: balance did not converge")
 
+    def rebalance(self, s: TurbofanState, inp: EngineInputs, tol: float = 1e-9):
+        """The state with its cycle balanced at its own speeds, fuel and metal temperature, the
+        turbine loss guesses at their fixed point (as a few steps into any transient): for
+        starting this model from another's state, and for the transfer-function generator.
+        Newton from the state's independents; from the design point's if that fails."""
+        for x0 in (s.x, self.p.x_design):
+            try:
+                with np.errstate(all="ignore"):
+                    return self._rebalance(s._replace(x=x0), inp, tol)
+            except OFF_MAP + (np.linalg.LinAlgError, RuntimeError):
+                continue
+        raise RuntimeError(f"{self.p.name}: no balance at these speeds and fuel")
+
+    def _rebalance(self, s, inp, tol):
+        x, hl_h, hl_l = s.x, s.hl_hpt, s.hl_lpt
+        for _ in range(60):
+            for _ in range(40):
+                jac, ev = self.jacobian(x, s.n1_rpm, s.n2_rpm, s.wf_pph, s.tm_burner_degR, hl_h,
+                                        hl_l, s.idx_hpt, s.idx_lpt, inp)
+                if ev.out.residual_max < tol:
+                    break
+                x = self._limited(x, (_inverse(jac) @ np.array(ev.err)).tolist())
+            else:
+                raise RuntimeError("balance did not converge")
+            if abs(ev.hl_hpt - hl_h) < 1e-10 and abs(ev.hl_lpt - hl_l) < 1e-10:
+                out = ev.out._replace(passes=0)
+                new = s._replace(x=x, jac=jac, jinv=_inverse(jac), hl_hpt=ev.hl_hpt,
+                                 hl_lpt=ev.hl_lpt, idx_hpt=ev.idx_hpt, idx_lpt=ev.idx_lpt,
+                                 n1dot_rpm_s=ev.n1dot, n2dot_rpm_s=ev.n2dot, qpc_btu_s=ev.qpc,
+                                 p3_psia=out.p3_psia, egt_degR=out.t45_degR, last_out=out)
+                return new, out
+            hl_h, hl_l = ev.hl_hpt, ev.hl_lpt
+        raise RuntimeError("turbine loss guesses did not converge")
+
     # ----------------------------------------------------------------- steady state
     def initial_state(self, inp: EngineInputs, *, running: bool = True, tol: float = 1e-10):
         with np.errstate(all="ignore"):          # trial points off the maps are rejected anyway

@@ -138,25 +138,10 @@ def _node(at, alt_ft: float, mach: float) -> dict:
     return out
 
 
-def held(at, s, inp, tol: float = 1e-9):
-    """The balanced cycle at the state's speeds, fuel and metal temperature, with the turbine loss
-    guesses (the model's use-before-calculated quantities) also at their fixed point, as they are
-    a few steps into any transient: the outputs and both spool rates."""
-    from ..cycle.turbofan import _inverse
-    x, hl_h, hl_l = s.x, s.hl_hpt, s.hl_lpt
-    for _ in range(60):
-        for _ in range(30):
-            jac, ev = at.jacobian(x, s.n1_rpm, s.n2_rpm, s.wf_pph, s.tm_burner_degR, hl_h, hl_l,
-                                  s.idx_hpt, s.idx_lpt, inp)
-            if ev.out.residual_max < tol:
-                break
-            x = tuple((np.array(x) - _inverse(jac) @ np.array(ev.err)).tolist())
-        else:
-            raise RuntimeError("balance did not converge")
-        if abs(ev.hl_hpt - hl_h) < 1e-10 and abs(ev.hl_lpt - hl_l) < 1e-10:
-            return ev.out
-        hl_h, hl_l = ev.hl_hpt, ev.hl_lpt
-    raise RuntimeError("turbine loss guesses did not converge")
+def held(at, s, inp):
+    """The balanced cycle at the state's speeds, fuel and metal temperature, the turbine loss
+    guesses at their fixed point (TurbofanEngine.rebalance): outputs and both spool rates."""
+    return at.rebalance(s, inp)[1]
 
 
 def fuel_table(at, s, o, inp, th: float, de: float) -> dict:
