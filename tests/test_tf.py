@@ -149,13 +149,24 @@ def test_fly_with_tf_engines_matches_the_aerothermo_take_off_roll():
     assert vg["tf"] == pytest.approx(vg["aerothermo"], rel=0.02)
 
 
-def test_tf_generate_writes_a_loadable_file(tmp_path):
-    """The generator's command line (the whole grid takes about a minute: one run, to a copy)."""
-    out = tmp_path / "tf.toml"
-    proc = run_cli("tf-generate", "cf6-class", "--out", str(out))
-    assert "49 flight conditions" in proc.stdout
-    text = out.read_text()
-    assert "engine_data_sha256" in text and "generator_version" in text
-    committed = (ROOT / "engines" / "cf6-class" / "tf.toml").read_text()
-    body = lambda t: [ln for ln in t.splitlines() if not ln.startswith("date")]  # noqa: E731
-    assert body(text) == body(committed)                  # deterministic, and what is committed
+def test_tf_generate_writes_a_loadable_file(tmp_path, models):
+    """The generator's command line on a small grid, into a copy of the engine folder: a file with
+    its provenance that the TF model loads and flies (the full grid takes about a minute; the
+    committed data are checked node by node above)."""
+    from plugin.tf.model import load_tf
+    at, _ = models
+    eng = tmp_path / "cf6-copy"
+    shutil.copytree(ROOT / "engines" / "cf6-class", eng)
+    shutil.copytree(ROOT / "engines" / "gexx", tmp_path / "gexx")     # the maps it refers to
+    (eng / "tf.toml").unlink()
+    proc = run_cli("tf-generate", str(eng), "--alts", "0,20000", "--machs", "0,0.5")
+    assert "4 flight conditions" in proc.stdout
+    text = (eng / "tf.toml").read_text()
+    assert "engine_data_sha256" in text and "generator_version" in text and "date" in text
+    tf = load_tf(eng, at)
+    inp = condition(at, 10000.0, 0.3, 0.7)
+    _, a = at.initial_state(inp)
+    _, b = tf.initial_state(inp)
+    assert b.n1_pct == pytest.approx(a.n1_pct, rel=0.02)
+    bad = run_cli("tf-generate", str(eng), "--alts", "0", check=False)
+    assert bad.returncode == 2 and "at least two increasing" in bad.stderr
