@@ -225,16 +225,27 @@ def main(args) -> int:
               "engine_step_us": engines, "engine_details": infos}
     if args.json:
         print(json.dumps(result))
-        return 0
-    print(f"machine: {result['machine']} (medians of {repeats} repeats, one run)")
+    else:
+        print_table(result)
+    return 0
+
+
+def print_table(result: dict) -> None:
+    """The readable form of bench's result, with the ratios to the stock JSBSim step."""
+    stock = result["jsbsim_b747_step_us"]
+    frame, frame_tf = result["frame_us"]["aerothermo"], result["frame_us"]["tf"]
+    frame_rec = result["frame_recording_us"]
+    infos, regimes = result["engine_details"], result["engine_regime_step_us"]
+    print(f"machine: {result['machine']} (medians of {result['repeats']} repeats, one run)")
     print(f"  stock JSBSim B747 step (four built-in engines): {stock:8.1f} us   1.0 x")
     print(f"  B747P frame, four cf6-class aerothermo engines: {frame:8.1f} us "
           f"{frame / stock:6.1f} x")
     print(f"  the same, recording to Rerun (30 Hz):            {frame_rec:8.1f} us "
-          f"{frame_rec / stock:6.1f} x   (+{100.0 * (frame_rec / frame - 1.0):.1f} %)")
+          f"{frame_rec / stock:6.1f} x   ({result['recording_overhead_pct']:+.1f} %; the host's "
+          "noise is about 10 %)")
     print(f"  B747P frame, four cf6-class TF engines:          {frame_tf:8.1f} us "
           f"{frame_tf / stock:6.1f} x")
-    for k, v in engines.items():
+    for k, v in result["engine_step_us"].items():
         print(f"  {k} engine step alone:{'':>{21 - len(k)}} {v:8.1f} us {v / stock:6.1f} x")
     d = infos["cf6-class"]
     print(f"  cf6-class balance: {d['passes']} passes per step, Jacobian recomputed in "
@@ -246,4 +257,3 @@ def main(args) -> int:
             f"{ph} {v:.0f}" for ph, v in sorted(per.items(), key=lambda kv: kv[0])))
     print(f"  steady-state initialization: gexx {infos['gexx']['init_ms']:.1f} ms, cf6-class "
           f"{d['init_ms']:.0f} ms")
-    return 0

@@ -86,8 +86,16 @@ def test_bench_reports_medians_and_machine():
     assert set(r["engine_step_us"]) == {"gexx/aerothermo", "cf6-class/aerothermo", "cf6-class/tf"}
     assert r["frame_us"]["tf"] > 0
     assert r["engine_details"]["cf6-class"]["passes"] == 3
-    table = run_cli("bench", "--repeats", "3", "--steps", "100").stdout
+    # the readable table, printed from the same result
+    import contextlib
+    import io
+    from plugin.bench import print_table
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        print_table(r)
+    table = buf.getvalue()
     assert "machine:" in table and "stock JSBSim B747 step" in table and " x" in table
+    assert "four cf6-class TF engines" in table and "per regime" in table
 
 
 def test_table_a3_plot_script(tmp_path):
