@@ -92,16 +92,17 @@ def part60_times(trace, t0, t_end):
 
 
 def test_slams_at_altitude_follow_the_aerothermo_engine(models):
-    """35,000 ft / M0.8, idle -> maximum -> idle: thrust within 5 % of rated at every instant and
-    Part 60 Tt within 10 % of the aerothermo engine's. (Not met yet, so not asserted: the
-    acceleration's Ti here, 2.66 against 3.08 s, and the sea-level slams, 28 % of rated at worst
-    with Tt 14 % short; see the closing note of issue 5.)"""
+    """35,000 ft / M0.8, idle -> maximum -> idle: thrust within 5 % of rated at every instant,
+    Part 60 Ti within 10 % or 0.25 s and Tt within 10 % of the aerothermo engine's. (Not met at
+    sea level, so not asserted there: 8 % of rated at worst, acceleration Ti 0.27 s late,
+    deceleration Tt 11 % short; scripts/tf_report.py prints them.)"""
     at, tf = models
     inp = condition(at, 35000.0, 0.8)
     a, b = slam(at, inp, 1 / 120), slam(tf, inp, 1 / 120)
     assert max(abs(x[1] - y[1]) for x, y in zip(a, b)) < 0.05 * RATED_LBF
     for t0, t1 in ((1.0, 20.0), (20.0, 40.0)):
-        (_, tt_a), (_, tt_b) = part60_times(a, t0, t1), part60_times(b, t0, t1)
+        (ti_a, tt_a), (ti_b, tt_b) = part60_times(a, t0, t1), part60_times(b, t0, t1)
+        assert abs(ti_b - ti_a) <= max(0.1 * ti_a, 0.25)
         assert tt_b == pytest.approx(tt_a, rel=0.1)
 
 

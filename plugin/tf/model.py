@@ -65,8 +65,7 @@ class Curve:
 # the quantities scheduled on N2, in the order _on_n2 returns them (indices used in step and _out)
 ON_N2 = ("tau_n1", "tau_n2", "n1c", "wfc", "egt", "p3", "tm", "n2dot_q0", "n2dot_q1", "n2dot_q2",
          "dfg_q0", "dfg_q1", "dfg_q2", "degt_q0", "degt_q1", "degt_q2", "dp3_q0", "dp3_q1",
-         "dp3_q2", "n2dot_tm", "egt_tm", "n2dot_n1", "p3_n1", "egt_n1", "n1dot_q0", "n1dot_q1",
-         "n1dot_q2")
+         "dp3_q2", "n2dot_tm", "egt_tm", "n2dot_n1", "p3_n1", "egt_n1")
 
 
 def _direct(q: float, y0: float, y1: float, y2: float) -> float:
@@ -227,8 +226,8 @@ class TFEngine:
         return acc
 
     def _on_n1(self, w, n1c):
-        """Gross thrusts, airflow and its core share, scheduled on corrected N1."""
-        fc = fb = w2 = cf = 0.0
+        """Gross thrusts, airflow, its core share and the fan's time constant, on corrected N1."""
+        fc = fb = w2 = cf = t1 = r0 = r1 = r2 = 0.0
         for k, wt in w:
             c = self.p.nodes[k]
             i, f = _seg(c.n1c, n1c)
@@ -236,7 +235,11 @@ class TFEngine:
             fb += wt * _at(c.fg_bypass, i, f)
             w2 += wt * _at(c.w2c, i, f)
             cf += wt * _at(c.core_frac, i, f)
-        return fc, fb, w2, cf
+            t1 += wt * _at(c.tau_n1, i, f)
+            r0 += wt * _at(c.n1dot_q0, i, f)
+            r1 += wt * _at(c.n1dot_q1, i, f)
+            r2 += wt * _at(c.n1dot_q2, i, f)
+        return fc, fb, w2, cf, t1, r0, r1, r2
 
     def _n2_at_fuel(self, w, wfc):
         n2 = 0.0
@@ -326,17 +329,20 @@ class TFEngine:
         # at that speed gives it (the aerothermo model's rates at 0.6, 1.4 and 2 times the steady
         # fuel, speeds held) times its time constant: for small departures the baseline at the
         # fuel flow (Eq. 9's lag), for the large ones of a slam the aerothermo acceleration.
-        # N1 lags its baseline at the lagged N2 (Eq. 10). Eq. 19 discretises both lags; the time
-        # constants are scheduled on corrected N2 (the match parameter).
+        # N1 lags its baseline at the lagged N2 (Eq. 10). Eq. 19 discretises both lags; N2's time
+        # constant is scheduled on corrected N2 (the match parameter), N1's on corrected N1.
         b0 = self._on_n2(w, s.n2c)
-        t1, t2 = b0[0], b0[1]
+        t2 = b0[1]
+        b1 = self._on_n1(w, s.n1c)         # the fan's time constant and rates at its own speed
+        t1 = b1[4]
         x2 = s.n2c + t2 * (_direct(wfc / b0[3], b0[7], b0[8], b0[9])
                            + b0[19] * (s.tmc - b0[6])       # metal colder than steady: slower
                            + b0[21] * (s.n1c - b0[2]))      # fan behind its steady speed: slower
         n2c = lag19(s.n2c, x2, s.x2, t2, dt_s)
         b2 = self._on_n2(w, n2c)
-        # N1 lags its baseline at the lagged N2, moved by the rate the fuel's departure gives it
-        x1 = b2[2] + t1 * _direct(wfc / b2[3], b2[24], b2[25], b2[26])
+        # N1 lags its baseline at the lagged N2, moved by the rate the fuel's departure gives it;
+        # its time constant and fuel rates at its own speed (the fan's operating point)
+        x1 = b2[2] + t1 * _direct(wfc / b2[3], b1[5], b1[6], b1[7])
         n1c = lag19(s.n1c, x1, s.x1, t1, dt_s)
         tmc = lag19(s.tmc, b2[6], s.xtm, p.soak_tau_s, dt_s)
         n1dot = (n1c - s.n1c) * rth * p.n1_design_rpm / 100.0 / dt_s
@@ -349,7 +355,7 @@ class TFEngine:
 
     def _out(self, inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1):
         p = self.p
-        fc, fb, w2c, cf = b1
+        fc, fb, w2c, cf = b1[:4]
         q = wfc / b2[3]                   # fuel over the steady fuel at these speeds
         dn1 = n1c - b2[2]                 # fan speed off its steady value at this N2
         dfg = _direct(q, b2[10], b2[11], b2[12])
