@@ -67,6 +67,8 @@ ON_N2 = ("tau_n1", "tau_n2", "n1c", "wfc", "egt", "p3", "tm", "n2dot_q0", "n2dot
          "dfg_q0", "dfg_q1", "dfg_q2", "degt_q0", "degt_q1", "degt_q2", "dp3_q0", "dp3_q1",
          "dp3_q2", "n2dot_tm", "egt_tm", "n2dot_n1", "p3_n1", "egt_n1")
 
+ON_N1 = ("fg_core", "fg_bypass", "w2c", "core_frac", "tau_n1", "n1dot_q0", "n1dot_q1", "n1dot_q2")
+
 
 def _direct(q: float, y0: float, y1: float, y2: float) -> float:
     """A response tabulated at 0.6, 1.4 and 2 times the steady fuel (zero at 1), at ratio q:
@@ -102,6 +104,7 @@ class TFParams:
     mach: tuple
     nodes: tuple            # Curve per (alt, Mach), alt-major
     rows_n2: tuple          # per node, per point: the ON_N2 values (one interpolation for all)
+    rows_n1: tuple          # and the ON_N1 values
     control: object         # the aerothermo engine's EEC
     n1_design_rpm: float
     n2_design_rpm: float
@@ -128,6 +131,8 @@ class TFState(NamedTuple):
     egt_degR: float
     ctrl_elapsed_s: float
     last_out: object = None
+    b_n2: tuple = ()        # the schedules at this state's speeds (on N2, on N1), as evaluated
+    b_n1: tuple = ()        # when it was made: the next step starts from them
 
 
 class TFOutputs(NamedTuple):
@@ -226,20 +231,21 @@ class TFEngine:
         return acc
 
     def _on_n1(self, w, n1c):
-        """Gross thrusts, airflow, its core share and the fan's time constant, on corrected N1."""
-        fc = fb = w2 = cf = t1 = r0 = r1 = r2 = 0.0
+        """Scheduled on corrected N1 (ON_N1 order): gross thrusts, airflow, its core share, the
+        fan's time constant and fuel rates."""
+        acc = None
+        nodes = self.p.nodes
+        rows = self.p.rows_n1
         for k, wt in w:
-            c = self.p.nodes[k]
-            i, f = _seg(c.n1c, n1c)
-            fc += wt * _at(c.fg_core, i, f)
-            fb += wt * _at(c.fg_bypass, i, f)
-            w2 += wt * _at(c.w2c, i, f)
-            cf += wt * _at(c.core_frac, i, f)
-            t1 += wt * _at(c.tau_n1, i, f)
-            r0 += wt * _at(c.n1dot_q0, i, f)
-            r1 += wt * _at(c.n1dot_q1, i, f)
-            r2 += wt * _at(c.n1dot_q2, i, f)
-        return fc, fb, w2, cf, t1, r0, r1, r2
+            if wt == 0.0:
+                continue
+            i, f = _seg(nodes[k].n1c, n1c)
+            r0, r1 = rows[k][i], rows[k][i + 1]
+            if acc is None:
+                acc = [wt * (a + f * (b - a)) for a, b in zip(r0, r1)]
+            else:
+                acc = [x + wt * (a + f * (b - a)) for x, a, b in zip(acc, r0, r1)]
+        return acc
 
     def _n2_at_fuel(self, w, wfc):
         n2 = 0.0
@@ -292,10 +298,10 @@ class TFEngine:
         x1 = b2[2]
         n1c = x1 if n1c is None else n1c
         tmc = b2[6] if tmc is None else tmc
-        out = self._out(inp, th, de, wfc, wf_pph, n1c, n2c, 0.0, 0.0, tmc, b2,
-                        self._on_n1(w, n1c))
+        b1 = self._on_n1(w, n1c)
+        out = self._out(inp, th, de, wfc, wf_pph, n1c, n2c, 0.0, 0.0, tmc, b2, b1)
         s = TFState(n1c, n2c, x1, x2, tmc, b2[6], wf_pph, wf_pph / out.p3_psia, 0.0, 0.0,
-                    out.p3_psia, out.t45_degR, 0.0, out)
+                    out.p3_psia, out.t45_degR, 0.0, out, b2, b1)
         return s, out
 
     def step(self, s: TFState, inp: EngineInputs, dt_s: float):
@@ -331,9 +337,11 @@ class TFEngine:
         # fuel flow (Eq. 9's lag), for the large ones of a slam the aerothermo acceleration.
         # N1 lags its baseline at the lagged N2 (Eq. 10). Eq. 19 discretises both lags; N2's time
         # constant is scheduled on corrected N2 (the match parameter), N1's on corrected N1.
-        b0 = self._on_n2(w, s.n2c)
+        # the schedules at the state's speeds come with the state (evaluated when it was made, at
+        # that step's flight condition: at most one frame old)
+        b0 = s.b_n2 or self._on_n2(w, s.n2c)
         t2 = b0[1]
-        b1 = self._on_n1(w, s.n1c)         # the fan's time constant and rates at its own speed
+        b1 = s.b_n1 or self._on_n1(w, s.n1c)   # the fan's time constant, rates at its own speed
         t1 = b1[4]
         x2 = s.n2c + t2 * (_direct(wfc / b0[3], b0[7], b0[8], b0[9])
                            + b0[19] * (s.tmc - b0[6])       # metal colder than steady: slower
@@ -347,10 +355,10 @@ class TFEngine:
         tmc = lag19(s.tmc, b2[6], s.xtm, p.soak_tau_s, dt_s)
         n1dot = (n1c - s.n1c) * rth * p.n1_design_rpm / 100.0 / dt_s
         n2dot = (n2c - s.n2c) * rth * p.n2_design_rpm / 100.0 / dt_s
-        out = self._out(inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2,
-                        self._on_n1(w, n1c))
+        b1n = self._on_n1(w, n1c)
+        out = self._out(inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1n)
         new = TFState(n1c, n2c, x1, x2, tmc, b2[6], wf, ru, n1dot, n2dot, out.p3_psia,
-                      out.t45_degR, elapsed, out)
+                      out.t45_degR, elapsed, out, b2, b1n)
         return new, out
 
     def _out(self, inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1):
@@ -424,6 +432,7 @@ def load_tf(folder: Path, at) -> TFEngine:
         inlet_recovery=ap.inlet_recovery, alt_ft=alts, mach=machs,
         nodes=tuple(nodes),
         rows_n2=tuple(tuple(zip(*(getattr(c, f) for f in ON_N2))) for c in nodes),
+        rows_n1=tuple(tuple(zip(*(getattr(c, f) for f in ON_N1))) for c in nodes),
         control=ap.control, n1_design_rpm=ap.n1_design_rpm, n2_design_rpm=ap.n2_design_rpm,
         lever_default=ap.lever_default, input_ranges=ap.input_ranges,
         bleed_max_frac=ap.bleed_max_frac, offtake_max_hp=ap.offtake_max_hp, soak_tau_s=soak_tau,
