@@ -72,6 +72,27 @@ def test_steady_state_against_the_aerothermo_engine(models, alt, mach):
         assert abs(b.thrust_lbf - a.thrust_lbf) <= 0.02 * max(abs(a.thrust_lbf), 0.1 * RATED_LBF)
 
 
+@pytest.mark.parametrize("bleed,offtake", [(0.03, 0.0), (0.0, 150.0), (0.05, 200.0)])
+def test_bleed_and_offtake_offsets(models, bleed, offtake):
+    """Customer bleed and HP offtake through the TF model's subsystem offsets (AIR4548B 4.5.1.3)
+    against the aerothermo engine with them, idle to maximum at three flight conditions: N1 and
+    N2 within 1 %, EGT within 1.5 %, fuel flow within 4 % (their effect on fuel is 10-20 %),
+    net thrust within 2 % of the larger of itself and a tenth of rated."""
+    at, tf = models
+    for alt, mach in ((0.0, 0.0), (20000.0, 0.5), (35000.0, 0.8)):
+        for lever in (0.0, 0.5, 1.0):
+            inp, _ = at.clamp_inputs(replace(condition(at, alt, mach, lever), bleed_frac=bleed,
+                                             offtake_hp=offtake))
+            _, a = at.initial_state(inp)
+            _, b = tf.initial_state(inp)
+            assert b.n1_pct == pytest.approx(a.n1_pct, rel=0.01)
+            assert b.n2_pct == pytest.approx(a.n2_pct, rel=0.01)
+            assert b.t45_degR == pytest.approx(a.t45_degR, rel=0.015)
+            assert b.wf_pph == pytest.approx(a.wf_pph, rel=0.04)
+            assert abs(b.thrust_lbf - a.thrust_lbf) <= 0.02 * max(abs(a.thrust_lbf),
+                                                                  0.1 * RATED_LBF)
+
+
 def slam(model, inp, dt, until=40.0):
     s, _ = model.initial_state(replace(inp, lever=0.0))
     out = []

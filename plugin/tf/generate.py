@@ -23,6 +23,7 @@ import hashlib
 import math
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -40,7 +41,12 @@ SPEED_STEP = 0.01
 METAL_STEP_DEGR = 50.0
 FIELDS = ("wfc", "n1c", "n2c", "fg_core", "fg_bypass", "w2c", "core_frac", "egt", "p3", "tm",
           "tau_n1", "tau_n2", "n2dot_n1", "p3_n1", "egt_n1", "n2dot_tm", "egt_tm") + tuple(
-              f"{y}_q{i}" for y in ("n2dot", "n1dot", "dfg", "degt", "dp3") for i in range(3))
+              f"{y}_q{i}" for y in ("n2dot", "n1dot", "dfg", "degt", "dp3") for i in range(3)) \
+    + tuple(f"{sub}_{y}" for sub in ("bleed", "offtake")
+            for y in ("wfc", "n1c", "egt", "p3", "fg"))
+# subsystem offsets (AIR4548B 4.5.1.3) per these amounts of customer bleed and HP offtake
+BLEED_REF_FRAC = 0.05
+OFFTAKE_REF_HP = 200.0
 # fuel flows, as fractions of the steady one, at which N2's rate is tabulated (speeds held): the
 # large-signal response of a slam (AIR4548B 4.5.3.5: nonlinear torque integration)
 FUEL_RATIOS = (0.6, 1.4, 2.0)
@@ -107,6 +113,9 @@ def _node(at, alt_ft: float, mach: float) -> dict:
         table["n2dot_tm"] = -100.0 * dm.n2dot_rpm_s / at.p.n2_design_rpm / math.sqrt(th) \
             / (METAL_STEP_DEGR / th)
         table["egt_tm"] = -(dm.t45_degR - o.t45_degR) / th / (METAL_STEP_DEGR / th)
+        for sub, sub_inp in (("bleed", replace(inp, bleed_frac=BLEED_REF_FRAC)),
+                             ("offtake", replace(inp, offtake_hp=OFFTAKE_REF_HP))):
+            table.update(subsystem_offsets(at, s, o, sub_inp, th, de, tau_n1, table, sub))
         core = 1.0 / (1.0 + o.bpr)
         ram_v = fc.v0_ft_s / G_LBM_FT_PER_LBF_S2
         pts.append(dict(
@@ -146,6 +155,28 @@ def held(at, s, inp):
     """The balanced cycle at the state's speeds, fuel and metal temperature, the turbine loss
     guesses at their fixed point (TurbofanEngine.rebalance): outputs and both spool rates."""
     return at.rebalance(s, inp)[1]
+
+
+def subsystem_offsets(at, s, o, inp_sub, th, de, tau_n1, table, sub) -> dict:
+    """Offsets of the N2-scheduled baselines for a subsystem (bleed or offtake) at its reference
+    amount: the cycle rebalanced with it, speeds and fuel held, gives the change of N2's and N1's
+    rates and of EGT, P3 and gross thrust; the steady fuel at this N2 moves by what nulls N2's rate
+    change (with the fuel's own rate slope, from the 1.4 x table), and the outputs by their direct
+    change plus that fuel's (from the same table); N1's steady speed at this N2 by its rate change
+    times its time constant."""
+    r = held(at, s, inp_sub)
+    rth = math.sqrt(th)
+    d_n2 = 100.0 * r.n2dot_rpm_s / at.p.n2_design_rpm / rth
+    d_n1 = 100.0 * r.n1dot_rpm_s / at.p.n1_design_rpm / rth
+    wfc = s.wf_pph / (de * rth)
+    q1 = FUEL_RATIOS[1] - 1.0                                  # 0.4: the 1.4 x fuel point
+    per_wfc = lambda key: table[f"{key}_q1"] / (q1 * wfc)     # noqa: E731  (per corrected pph)
+    dwfc = -d_n2 / per_wfc("n2dot")
+    return {f"{sub}_wfc": dwfc,
+            f"{sub}_n1c": tau_n1 * (d_n1 + per_wfc("n1dot") * dwfc),
+            f"{sub}_egt": (r.t45_degR - o.t45_degR) / th + per_wfc("degt") * dwfc,
+            f"{sub}_p3": (r.p3_psia - o.p3_psia) / de + per_wfc("dp3") * dwfc,
+            f"{sub}_fg": (r.thrust_lbf - o.thrust_lbf) / de + per_wfc("dfg") * dwfc}
 
 
 def fuel_table(at, s, o, inp, th: float, de: float) -> dict:
@@ -189,8 +220,11 @@ def write_toml(path: Path, nodes: list[dict], provenance: dict, alts=ALT_FT,
              "# Corrected values: wfc = Wf / (delta2 sqrt(theta2)) pph; n1c, n2c = N / sqrt(theta2) %;",
              "# fg_* = gross thrust / delta2 lbf; w2c = W2 sqrt(theta2) / delta2 lbm/s, core_frac its",
              "# core share; egt = T45 / theta2, tm = burner metal / theta2 degR;",
-             "# p3 / delta2 psia; tau_* s; n2dot_* = N2c rate %/s at 0.6, 1.4, 2.0 x the steady fuel; d_* =",
-             "# d(output)/d(wfc) at constant speeds.", "",
+             "# p3 / delta2 psia; tau_* s; at 0.6, 1.4, 2.0 x the steady fuel with the speeds held",
+             "# (_q0, _q1, _q2): n2dot, n1dot = N2c, N1c rates %/s, dfg, degt, dp3 = changes of",
+             "# gross thrust, EGT, P3; n2dot_n1, p3_n1, egt_n1: per % N1c at held N2; n2dot_tm,",
+             "# egt_tm: per degR of burner metal; bleed_*, offtake_*: offsets at this N2 per",
+             f"# {BLEED_REF_FRAC:g} customer bleed and {OFFTAKE_REF_HP:g} hp offtake.", "",
              "[provenance]"]
     for k, v in provenance.items():
         lines.append(f'{k} = "{v}"')

@@ -22,7 +22,7 @@ from typing import NamedTuple
 from ..config import ConfigError, open_section
 from ..interfaces import EngineInputs
 from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
-from .generate import FIELDS
+from .generate import BLEED_REF_FRAC, FIELDS, OFFTAKE_REF_HP
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,12 +60,24 @@ class Curve:
     dp3_q0: tuple
     dp3_q1: tuple
     dp3_q2: tuple
+    bleed_wfc: tuple
+    bleed_n1c: tuple
+    bleed_egt: tuple
+    bleed_p3: tuple
+    bleed_fg: tuple
+    offtake_wfc: tuple
+    offtake_n1c: tuple
+    offtake_egt: tuple
+    offtake_p3: tuple
+    offtake_fg: tuple
 
 
 # the quantities scheduled on N2, in the order _on_n2 returns them (indices used in step and _out)
 ON_N2 = ("tau_n1", "tau_n2", "n1c", "wfc", "egt", "p3", "tm", "n2dot_q0", "n2dot_q1", "n2dot_q2",
          "dfg_q0", "dfg_q1", "dfg_q2", "degt_q0", "degt_q1", "degt_q2", "dp3_q0", "dp3_q1",
-         "dp3_q2", "n2dot_tm", "egt_tm", "n2dot_n1", "p3_n1", "egt_n1")
+         "dp3_q2", "n2dot_tm", "egt_tm", "n2dot_n1", "p3_n1", "egt_n1",
+         "bleed_wfc", "bleed_n1c", "bleed_egt", "bleed_p3", "bleed_fg",
+         "offtake_wfc", "offtake_n1c", "offtake_egt", "offtake_p3", "offtake_fg")
 
 ON_N1 = ("fg_core", "fg_bypass", "w2c", "core_frac", "tau_n1", "n1dot_q0", "n1dot_q1", "n1dot_q2")
 
@@ -292,10 +304,14 @@ class TFEngine:
         de = inp.p2_psia / P_SL_PSIA
         w = self._weights(inp)
         wfc = wf_pph / (de * math.sqrt(th))
+        kb, ko = inp.bleed_frac / BLEED_REF_FRAC, inp.offtake_hp / OFFTAKE_REF_HP
         x2 = self._n2_at_fuel(w, wfc)
+        for _ in range(4 if kb or ko else 0):   # the steady N2 with the subsystems' fuel offset
+            b = self._on_n2(w, x2)
+            x2 = self._n2_at_fuel(w, wfc - kb * b[24] - ko * b[29])
         n2c = x2 if n2c is None else n2c
         b2 = self._on_n2(w, n2c)
-        x1 = b2[2]
+        x1 = b2[2] + kb * b2[25] + ko * b2[30]
         n1c = x1 if n1c is None else n1c
         tmc = b2[6] if tmc is None else tmc
         b1 = self._on_n1(w, n1c)
@@ -343,14 +359,16 @@ class TFEngine:
         t2 = b0[1]
         b1 = s.b_n1 or self._on_n1(w, s.n1c)   # the fan's time constant, rates at its own speed
         t1 = b1[4]
-        x2 = s.n2c + t2 * (_direct(wfc / b0[3], b0[7], b0[8], b0[9])
+        kb, ko = inp.bleed_frac / BLEED_REF_FRAC, inp.offtake_hp / OFFTAKE_REF_HP
+        x2 = s.n2c + t2 * (_direct(wfc / (b0[3] + kb * b0[24] + ko * b0[29]), b0[7], b0[8], b0[9])
                            + b0[19] * (s.tmc - b0[6])       # metal colder than steady: slower
                            + b0[21] * (s.n1c - b0[2]))      # fan behind its steady speed: slower
         n2c = lag19(s.n2c, x2, s.x2, t2, dt_s)
         b2 = self._on_n2(w, n2c)
         # N1 lags its baseline at the lagged N2, moved by the rate the fuel's departure gives it;
         # its time constant and fuel rates at its own speed (the fan's operating point)
-        x1 = b2[2] + t1 * _direct(wfc / b2[3], b1[5], b1[6], b1[7])
+        x1 = b2[2] + kb * b2[25] + ko * b2[30] \
+            + t1 * _direct(wfc / (b2[3] + kb * b2[24] + ko * b2[29]), b1[5], b1[6], b1[7])
         n1c = lag19(s.n1c, x1, s.x1, t1, dt_s)
         tmc = lag19(s.tmc, b2[6], s.xtm, p.soak_tau_s, dt_s)
         n1dot = (n1c - s.n1c) * rth * p.n1_design_rpm / 100.0 / dt_s
@@ -364,11 +382,15 @@ class TFEngine:
     def _out(self, inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1):
         p = self.p
         fc, fb, w2c, cf = b1[:4]
-        q = wfc / b2[3]                   # fuel over the steady fuel at these speeds
-        dn1 = n1c - b2[2]                 # fan speed off its steady value at this N2
+        kb, ko = inp.bleed_frac / BLEED_REF_FRAC, inp.offtake_hp / OFFTAKE_REF_HP
+        # subsystem offsets (AIR4548B 4.5.1.3): customer bleed and HP offtake
+        off_egt, off_p3 = kb * b2[26] + ko * b2[31], kb * b2[27] + ko * b2[32]
+        fc = fc + kb * b2[28] + ko * b2[33]
+        q = wfc / (b2[3] + kb * b2[24] + ko * b2[29])   # fuel over the steady fuel here
+        dn1 = n1c - (b2[2] + kb * b2[25] + ko * b2[30])  # fan speed off its steady value
         dfg = _direct(q, b2[10], b2[11], b2[12])
-        degt = _direct(q, b2[13], b2[14], b2[15])
-        dp3 = _direct(q, b2[16], b2[17], b2[18])
+        degt = _direct(q, b2[13], b2[14], b2[15]) + off_egt
+        dp3 = _direct(q, b2[16], b2[17], b2[18]) + off_p3
         # net thrust: gross (the direct part of its response rides on the core) less the ram
         # drag of the airflow, computed, not tabulated (a small difference of large numbers)
         ram = w2c * de / math.sqrt(th) * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
