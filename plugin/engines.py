@@ -58,7 +58,10 @@ def _load_tf(name_or_path):
                           f"engines only ({at.p.name} is a {at.kind})")
     tf = load_tf(folder, at)
     if isinstance(base, FullRangeEngine):
-        return FullRangeEngine(tf, base.data, TFAdapter)
+        from .tf.generate import data_hash
+        from .tf.subidle_tables import load_tables
+        tables = load_tables(folder / "tf_subidle.toml", data_hash(folder))
+        return FullRangeEngine(tf, base.data, TFAdapter, tables)
     return tf
 
 

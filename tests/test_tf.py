@@ -56,19 +56,18 @@ def test_data_from_other_engine_data_is_refused(tmp_path, models):
 @pytest.mark.parametrize("alt", [0.0, 20000.0, 35000.0])
 @pytest.mark.parametrize("mach", [0.0, 0.5, 0.8])
 def test_steady_state_against_the_aerothermo_engine(models, alt, mach):
-    """Idle, mid and maximum: N1, N2, EGT within 1 %, fuel flow within 2.5 % (AIR4548B: 5-10 %
-    for TF models; the issue asks 2 %: fuel at sea-level M0.8 idle is 2.2 % off), net thrust within
-    2 % of the larger of itself and a tenth of rated (at part power in flight net thrust is a small
-    difference of gross thrust and ram drag)."""
+    """Idle, mid and maximum: N1, N2, EGT and fuel flow within 2 % (AIR4548B: 5-10 % for TF
+    models), net thrust within 2 % of the larger of itself and a tenth of rated (at part power in
+    flight net thrust is a small difference of gross thrust and ram drag)."""
     at, tf = models
     for lever in (0.0, 0.5, 1.0):
         inp = condition(at, alt, mach, lever)
         _, a = at.initial_state(inp)
         _, b = tf.initial_state(inp)
-        assert b.n1_pct == pytest.approx(a.n1_pct, rel=0.01)
-        assert b.n2_pct == pytest.approx(a.n2_pct, rel=0.01)
-        assert b.t45_degR == pytest.approx(a.t45_degR, rel=0.01)
-        assert b.wf_pph == pytest.approx(a.wf_pph, rel=0.025)
+        assert b.n1_pct == pytest.approx(a.n1_pct, rel=0.02)
+        assert b.n2_pct == pytest.approx(a.n2_pct, rel=0.02)
+        assert b.t45_degR == pytest.approx(a.t45_degR, rel=0.02)
+        assert b.wf_pph == pytest.approx(a.wf_pph, rel=0.02)
         assert abs(b.thrust_lbf - a.thrust_lbf) <= 0.02 * max(abs(a.thrust_lbf), 0.1 * RATED_LBF)
 
 
@@ -104,27 +103,35 @@ def slam(model, inp, dt, until=40.0):
 
 
 def part60_times(trace, t0, t_end):
-    """Ti, Tt of the thrust after a throttle move at t0: 10 % and 90 % of the change."""
+    """Ti, Tt of the thrust after a throttle move at t0: when 10 % and 90 % of the change is first
+    reached, interpolated between samples (a decelerating thrust reaches 10 % in a fraction of a
+    second: a frame is several per cent of that)."""
     seg = [p for p in trace if t0 <= p[0] <= t_end]
     f0, f1 = seg[0][1], seg[-1][1]
-    ti = next(p[0] for p in seg if abs(p[1] - f0) >= 0.1 * abs(f1 - f0)) - t0
-    tt = next(p[0] for p in seg if abs(p[1] - f0) >= 0.9 * abs(f1 - f0)) - t0
-    return ti, tt
+
+    def crossing(frac):
+        level = frac * abs(f1 - f0)
+        for (ta, fa, *_), (tb, fb, *_) in zip(seg, seg[1:]):
+            if abs(fb - f0) >= level:
+                da, db = abs(fa - f0), abs(fb - f0)
+                return ta + (tb - ta) * (level - da) / (db - da) - t0 if db > da else tb - t0
+        raise AssertionError(f"thrust never reaches {frac:.0%} of its change")
+    return crossing(0.1), crossing(0.9)
 
 
-def test_slams_at_altitude_follow_the_aerothermo_engine(models):
-    """35,000 ft / M0.8, idle -> maximum -> idle: thrust within 5 % of rated at every instant,
-    Part 60 Ti within 10 % or 0.25 s and Tt within 10 % of the aerothermo engine's. (Not met at
-    sea level, so not asserted there: 8 % of rated at worst, acceleration Ti 0.27 s late,
-    deceleration Tt 11 % short; scripts/tf_report.py prints them.)"""
+@pytest.mark.parametrize("alt,mach", [(0.0, 0.0), (35000.0, 0.8)])
+def test_slams_follow_the_aerothermo_engine(models, alt, mach):
+    """Idle -> maximum -> idle at sea-level static and 35,000 ft / M0.8: thrust within 5 % of
+    rated at every instant, Part 60 Ti and Tt of both slams within 10 % of the aerothermo
+    engine's."""
     at, tf = models
-    inp = condition(at, 35000.0, 0.8)
+    inp = condition(at, alt, mach)
     a, b = slam(at, inp, 1 / 120), slam(tf, inp, 1 / 120)
     assert max(abs(x[1] - y[1]) for x, y in zip(a, b)) < 0.05 * RATED_LBF
     for t0, t1 in ((1.0, 20.0), (20.0, 40.0)):
         (ti_a, tt_a), (ti_b, tt_b) = part60_times(a, t0, t1), part60_times(b, t0, t1)
-        assert abs(ti_b - ti_a) <= max(0.1 * ti_a, 0.25)
-        assert tt_b == pytest.approx(tt_a, rel=0.1)
+        assert ti_b == pytest.approx(ti_a, rel=0.1), (t0, ti_a, ti_b)
+        assert tt_b == pytest.approx(tt_a, rel=0.1), (t0, tt_a, tt_b)
 
 
 def test_update_rate_consistency(models):
@@ -139,23 +146,79 @@ def test_update_rate_consistency(models):
                 assert abs(n2 - ref[t][2]) < 0.5 and abs(n1 - ref[t][1]) < 0.5
 
 
-def test_start_windmill_and_rundown_through_the_command_line():
-    """The TF engine below idle runs its aerothermo engine's low-speed model: a ground start
-    reaches idle within 10 % of the aerothermo start's time, the rundown to 5 % N2 within 15 %."""
-    def start(model):
-        rows = csv_rows(run_cli("engine", "cf6-class", "--model", model, "--init", "off", "--at",
-                                "0", "throttle=0", "starter=1", "ignition=1", "--at", "10",
-                                "cutoff=0", "--until", "90", "--every", "6", "--csv", "-").stdout)
-        return next(float(r["time_s"]) for r in rows if r["phase"] == "run")
+def _engine_cli(model, *args, init="running", alt=None, mach=None, until=120.0, every=10):
+    cmd = ["engine", "cf6-class", "--model", model, "--init", init, "--until", str(until),
+           "--every", str(every), "--csv", "-", "--dt", "0.02"]
+    if alt is not None:
+        cmd += ["--alt-ft", str(alt), "--mach", str(mach)]
+    return csv_rows(run_cli(*cmd, *args).stdout)
+
+
+def test_sub_idle_tables_reproduce_the_low_speed_gas_path(models):
+    """Committed sub-idle tables equal the aerothermo low-speed gas path at table points (what
+    the generator writes), and a lookup between points is flagged only where it should be."""
+    import numpy as np
+    from plugin.engines import load_engine
+    from plugin.interfaces import EngineInputs
+    from plugin.tf import subidle_tables as st
+    from plugin.units import P_SL_PSIA, T_SL_DEGR
+    at_eng = load_engine("cf6-class")
+    tf_eng = load_engine("cf6-class", model="tf")
+    tables = tf_eng.low
+    rec = at_eng.low_params.inlet_recovery
+    for i, j, k, m in ((0, 6, 1, 3), (3, 8, 4, 0), (4, 12, 5, 0), (1, 10, 3, 5)):
+        ram, n2c, ratio, qc = st.RAM[i], st.N2C_PCT[j], st.N1_RATIO[k], st.QC_LBM_S[m]
+        inp = EngineInputs(0.0, P_SL_PSIA * rec, T_SL_DEGR, P_SL_PSIA / ram, 0.0)
+        n1 = ratio * n2c / 100.0 * at_eng.n1_design_rpm
+        n2 = n2c / 100.0 * at_eng.n2_design_rpm
+        _, r, ok = at_eng.low.solve(at_eng._fresh_guesses(
+            at_eng._at_rest(inp)[0], inp, n1, n2)[1], n1, n2, qc * rec, qc > 0, None, inp,
+            0.0, 0.0, iterations=30, eta_fixed=1.0)
+        assert ok
+        v, off = tables.lookup(ram, n2c, ratio, qc)
+        assert not off
+        assert v[0] * rec == pytest.approx(r.pw_hpt - r.pw_hpc, rel=1e-5, abs=1e-3)
+        assert v[4] * rec == pytest.approx(r.p3, rel=1e-6)
+        assert v[8] == pytest.approx(r.t45, rel=1e-6)
+    assert tables.lookup(1.0, 120.0, 0.5, 0.0)[1]            # beyond the tables: flagged
+    assert np.isfinite(tables.values).all()
+
+
+def test_start_windmill_rundown_and_relight_against_the_aerothermo_engine():
+    """Below idle the TF engine integrates torques from its tables: a ground start reaches idle
+    within 10 % of the aerothermo start's time, the rundown to 5 % N2 within 15 %, windmill
+    speeds within 10 %; a weak start-air supply hangs both; a windmill relight lights and reaches
+    idle in both."""
+    def start(model, supply="50"):
+        rows = _engine_cli(model, "--at", "0", "throttle=0", "starter=1", "ignition=1",
+                           f"start_air_psia={supply}", "--at", "10", "cutoff=0", init="off",
+                           until=90.0, every=25)
+        return rows, next((float(r["time_s"]) for r in rows if r["phase"] == "run"), None)
+
+    for model in ("aerothermo", "tf"):
+        rows, _ = start(model, "28")
+        assert rows[-1]["phase"] == "start" and float(rows[-1]["n2_pct"]) < 30.0, model
+    (rows, t_tf), (_, t_at) = start("tf"), start("aerothermo")
+    assert t_tf == pytest.approx(t_at, rel=0.1)
+    assert not any(r["off_map"] == "1" for r in rows)
 
     def rundown(model):
-        rows = csv_rows(run_cli("engine", "cf6-class", "--model", model, "--at", "0",
-                                "throttle=0", "--at", "1", "cutoff=1", "--until", "120",
-                                "--every", "12", "--csv", "-").stdout)
+        rows = _engine_cli(model, "--at", "0", "throttle=0", "--at", "1", "cutoff=1",
+                           every=10)
         return next(float(r["time_s"]) for r in rows if float(r["n2_pct"]) < 5.0)
-
-    assert start("tf") == pytest.approx(start("aerothermo"), rel=0.1)
     assert rundown("tf") == pytest.approx(rundown("aerothermo"), rel=0.15)
+
+    for alt, mach in ((35000, 0.8), (10000, 0.5)):
+        wm = {m: _engine_cli(m, "--at", "0", "throttle=0", "--at", "0.5", "cutoff=1", alt=alt,
+                             mach=mach, until=100.0, every=50)[-1] for m in ("aerothermo", "tf")}
+        assert wm["tf"]["phase"] == "windmill"
+        for k in ("n1_pct", "n2_pct"):
+            assert float(wm["tf"][k]) == pytest.approx(float(wm["aerothermo"][k]), rel=0.1), k
+
+    rows = _engine_cli("tf", "--at", "0", "throttle=0", "--at", "0.5", "cutoff=1", "--at",
+                       "60.5", "cutoff=0", "ignition=1", alt=20000, mach=0.75, until=110.0,
+                       every=25)
+    assert rows[-1]["phase"] == "run"
 
 
 def test_fly_with_tf_engines_matches_the_aerothermo_take_off_roll():

@@ -158,7 +158,7 @@ class FullRangeEngine:
     """The full-envelope engine model: a full aerothermo model above idle, the low-speed model
     below, one set of transitions. Satisfies the engine-model interface."""
 
-    def __init__(self, full, data: LowSpeedData, adapter) -> None:
+    def __init__(self, full, data: LowSpeedData, adapter, low_tables=None) -> None:
         self.full = full
         self.data = data
         self.ad = adapter
@@ -173,8 +173,13 @@ class FullRangeEngine:
         # heat capacity and inertia with its mass (plugin/scaling.py)
         self.load_factor = getattr(scaling, "flow_factor", 1.0)
         self.low_params, self.anchor = adapter.anchor(full, data, mf)
-        self.low = SubIdleModel(self.low_params)
         self.n1_design_rpm, self.n2_design_rpm = adapter.design_speeds(full)
+        if low_tables is None:
+            self.low = SubIdleModel(self.low_params)
+        else:           # the transfer-function model's sub-idle tables (plugin/tf/subidle_tables.py)
+            from ..tf.subidle_tables import SubIdleTableModel
+            self.low = SubIdleTableModel(self.low_params, low_tables, self.n1_design_rpm,
+                                         self.n2_design_rpm)
         if data.starter.cutout_pct >= 100.0 * self.anchor["n2_idle_rpm"] / self.n2_design_rpm:
             raise ValueError(f"{full.p.name}: starter cut-out {data.starter.cutout_pct} % is not "
                              "below ground idle")
@@ -724,8 +729,10 @@ def wrap(full, folder: Path):
 
 
 class TFAdapter(TurbofanAdapter):
-    """The transfer-function model of a turbofan (plugin/tf/model.py) above idle; below idle the
-    same low-speed model as its aerothermo engine, anchored on that engine's ground idle."""
+    """The transfer-function model of a turbofan (plugin/tf/model.py) above idle; below idle
+    torque integration on tables generated from its aerothermo engine's low-speed model
+    (plugin/tf/subidle_tables.py), with that model's parameters (inertias, loads, burner) anchored
+    on the aerothermo engine's ground idle."""
 
     @staticmethod
     def anchor(full, data: LowSpeedData, mf: float):

@@ -248,9 +248,12 @@ class SubIdleModel:
         self.p = p
         self.n_x = 4 if p.turbofan else 2
 
-    def gas_path(self, x, n1, n2, wf_lbm_s, lit, tm, inp, offtake_btu_s, starter_btu_s):
+    def gas_path(self, x, n1, n2, wf_lbm_s, lit, tm, inp, offtake_btu_s, starter_btu_s,
+                 eta_fixed=None):
         """Residuals and results at unknowns x (flows relative to the anchor, pressures over
-        ambient) for speeds n1, n2 (rpm), fuel lbm/s, flame on or off, metal temperature tm."""
+        ambient) for speeds n1, n2 (rpm), fuel lbm/s, flame on or off, metal temperature tm.
+        With tm None there is no heat soak; eta_fixed, when given, replaces the burner's
+        loading-dependent combustion efficiency (the TF generator's similarity tables)."""
         p = self.p
         p2, t2, pamb = inp.p2_psia, inp.t2_degR, inp.pamb_psia
         if p.inlet_recovery < 1.0:
@@ -283,11 +286,11 @@ class SubIdleModel:
         far = wf_lbm_s / w36 if w36 > 1e-9 else 0.0
         p3s = p3 if p3 > 1e-3 else 1e-3
         theta_rel = b.theta(p3s, t3, w36) / b.theta_ref
-        eta_b = b.efficiency(p3s, t3, w36) if lit else 0.0
+        eta_b = (b.efficiency(p3s, t3, w36) if eta_fixed is None else eta_fixed) if lit else 0.0
         burnt = wf_lbm_s if wf_lbm_s < FAR_STOICH * w36 else max(FAR_STOICH * w36, 0.0)
         t4a = t3 + (burnt * eta_b * b.heat_btu_lbm / (w4 * b.cp) if w4 > 1e-9 else 0.0)
         t_mean = 0.5 * (t3 + t4a)
-        qpc = b.soak_h_gain * w36 * (t_mean - tm)
+        qpc = 0.0 if tm is None else b.soak_h_gain * w36 * (t_mean - tm)
         t4 = t4a - (qpc / (w4 * b.cp) if w4 > 1e-9 else 0.0)
         q3 = w36 * math.sqrt(t3) / p3s
         p4 = p3 * (1.0 - min(b.dp_k * q3 * abs(q3), 0.5))
@@ -342,13 +345,13 @@ class SubIdleModel:
             / J_FT_LBF_PER_BTU
 
     def solve(self, x0, n1, n2, wf_lbm_s, lit, tm, inp, offtake_btu_s, starter_btu_s,
-              iterations: int = 8, tol: float = 1e-9):
+              iterations: int = 8, tol: float = 1e-9, eta_fixed=None):
         """Newton on the continuity residuals from x0. Returns (x, result, converged)."""
         x = list(x0)
         nx = self.n_x
         try:
             res, r = self.gas_path(x, n1, n2, wf_lbm_s, lit, tm, inp, offtake_btu_s,
-                                   starter_btu_s)
+                                   starter_btu_s, eta_fixed)
         except (ValueError, ZeroDivisionError, OverflowError):
             return x, None, False
         err = max(abs(v) for v in res)
@@ -361,7 +364,7 @@ class SubIdleModel:
                 h = 1e-6 * max(abs(xp[j]), 0.05)
                 xp[j] += h
                 rp, _ = self.gas_path(xp, n1, n2, wf_lbm_s, lit, tm, inp, offtake_btu_s,
-                                      starter_btu_s)
+                                      starter_btu_s, eta_fixed)
                 for i in range(nx):
                     jac[i][j] = (rp[i] - res[i]) / h
             dx = _solve_linear(jac, [-v for v in res])
@@ -373,7 +376,7 @@ class SubIdleModel:
                 if self._admissible(xt):
                     try:
                         rt, r_t = self.gas_path(xt, n1, n2, wf_lbm_s, lit, tm, inp, offtake_btu_s,
-                                                starter_btu_s)
+                                                starter_btu_s, eta_fixed)
                         et = max(abs(v) for v in rt)
                         if et < err or et < tol:
                             x, res, r, err = xt, rt, r_t, et

@@ -33,23 +33,37 @@ from ..config import ConfigError
 from ..interfaces import EngineInputs
 from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
 
-GENERATOR_VERSION = "1"
+GENERATOR_VERSION = "2"
+GENERATED = ("tf.toml", "tf_subidle.toml")      # this generator's outputs: not engine data
 ALT_FT = (0.0, 7500.0, 15000.0, 22500.0, 30000.0, 37500.0, 45000.0)
 MACH = (0.0, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9)
 LEVERS = (0.0, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
 SPEED_STEP = 0.01
 METAL_STEP_DEGR = 50.0
+# steady points near idle: the idle governors at these fractions of their settings. Below idle:
+# grid nodes' idle corrected speeds differ by ~3 %, and the sub-idle model takes over only at 0.9
+# of idle N2. Just above: at high Mach the ram holds N1 above what the first levers demand, so the
+# levers alone leave a gap of 10 % N2 there.
+IDLE_FRACS = (0.88, 0.92, 0.96, 1.04, 1.08, 1.12, 1.16)
+# fuel flows, as fractions of the steady one, at which the rates and outputs are tabulated
+# (speeds held): the large-signal response of a slam, whose acceleration and deceleration
+# schedules reach 3 and 0.3 times the steady fuel at altitude (4.5.3.5: nonlinear methods)
+FUEL_RATIOS = (0.3, 0.6, 1.4, 2.0, 3.0)
+# the fan's speed off its steady value at the held N2, as a fraction of that value, at which the
+# rates and outputs are tabulated (fuel steady): a lagging fan in an acceleration, a leading one in
+# a deceleration (the N1 lag of Eq. 10, large-signal: its torque is far from linear there)
+N1_OFFSETS = (-0.3, -0.15, -0.05, 0.05, 0.15, 0.3)
 FIELDS = ("wfc", "n1c", "n2c", "fg_core", "fg_bypass", "w2c", "core_frac", "egt", "p3", "tm",
-          "tau_n1", "tau_n2", "n2dot_n1", "p3_n1", "egt_n1", "n2dot_tm", "egt_tm") + tuple(
-              f"{y}_q{i}" for y in ("n2dot", "n1dot", "dfg", "degt", "dp3") for i in range(3)) \
+          "tau_n1", "tau_n2", "n2dot_tm", "n1dot_tm", "egt_tm", "dfg_tm", "dp3_tm") + tuple(
+              f"{y}_q{i}" for y in ("n2dot", "n1dot", "dfg", "degt", "dp3")
+              for i in range(len(FUEL_RATIOS))) \
+    + tuple(f"{y}_d{i}" for y in ("n2dot", "n1dot", "dfg", "degt", "dp3")
+            for i in range(len(N1_OFFSETS))) \
     + tuple(f"{sub}_{y}" for sub in ("bleed", "offtake")
             for y in ("wfc", "n1c", "egt", "p3", "fg"))
 # subsystem offsets (AIR4548B 4.5.1.3) per these amounts of customer bleed and HP offtake
 BLEED_REF_FRAC = 0.05
 OFFTAKE_REF_HP = 200.0
-# fuel flows, as fractions of the steady one, at which N2's rate is tabulated (speeds held): the
-# large-signal response of a slam (AIR4548B 4.5.3.5: nonlinear torque integration)
-FUEL_RATIOS = (0.6, 1.4, 2.0)
 
 
 def add_parser(sub) -> None:
@@ -66,10 +80,10 @@ def add_parser(sub) -> None:
 
 
 def data_hash(folder: Path) -> str:
-    """sha256 over the engine folder's data files (not the generated tf.toml)."""
+    """sha256 over the engine folder's data files (not the generated TF data)."""
     h = hashlib.sha256()
     for f in sorted(folder.iterdir()):
-        if f.is_file() and f.suffix == ".toml" and f.name != "tf.toml":
+        if f.is_file() and f.suffix == ".toml" and f.name not in GENERATED:
             h.update(f.name.encode())
             h.update(f.read_bytes())
     return h.hexdigest()
@@ -92,42 +106,19 @@ def _node(at, alt_ft: float, mach: float) -> dict:
     th = fc.t2_degR / T_SL_DEGR
     de = fc.p2_psia / P_SL_PSIA
     pts = []
-    for lev in LEVERS:
-        inp = EngineInputs(lev, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
-        s, o = at.initial_state(inp)
-        # each spool's own time constant: its speed perturbed, fuel and the other speed held
-        d1 = held(at, s._replace(n1_rpm=s.n1_rpm * (1.0 + SPEED_STEP)), inp)
-        d2 = held(at, s._replace(n2_rpm=s.n2_rpm * (1.0 + SPEED_STEP)), inp)
-        tau_n1 = -SPEED_STEP * s.n1_rpm / d1.n1dot_rpm_s
-        tau_n2 = -SPEED_STEP * s.n2_rpm / d2.n2dot_rpm_s
-        table = fuel_table(at, s, o, inp, th, de)
-        # N2's rate per % of N1 (a lagging fan feeds the core less: the coupling of Eq. 10's lags)
-        dn1c = 100.0 * SPEED_STEP * s.n1_rpm / at.p.n1_design_rpm / math.sqrt(th)
-        table["n2dot_n1"] = 100.0 * d1.n2dot_rpm_s / at.p.n2_design_rpm / math.sqrt(th) / dn1c
-        # and P3 and EGT per % of N1 (the booster's pressure feeds the core)
-        table["p3_n1"] = (d1.p3_psia - o.p3_psia) / de / dn1c
-        table["egt_n1"] = (d1.t45_degR - o.t45_degR) / th / dn1c
-        # the burner metal colder than steady (as after a slam) takes heat from the gas: N2's
-        # rate and EGT per degree of metal temperature, speeds and fuel held (the TM lag of Eq. 10)
-        dm = held(at, s._replace(tm_burner_degR=s.tm_burner_degR - METAL_STEP_DEGR), inp)
-        table["n2dot_tm"] = -100.0 * dm.n2dot_rpm_s / at.p.n2_design_rpm / math.sqrt(th) \
-            / (METAL_STEP_DEGR / th)
-        table["egt_tm"] = -(dm.t45_degR - o.t45_degR) / th / (METAL_STEP_DEGR / th)
-        for sub, sub_inp in (("bleed", replace(inp, bleed_frac=BLEED_REF_FRAC)),
-                             ("offtake", replace(inp, offtake_hp=OFFTAKE_REF_HP))):
-            table.update(subsystem_offsets(at, s, o, sub_inp, th, de, tau_n1, table, sub))
-        core = 1.0 / (1.0 + o.bpr)
-        ram_v = fc.v0_ft_s / G_LBM_FT_PER_LBF_S2
-        pts.append(dict(
-            wf=o.wf_pph, wfc=o.wf_pph / (de * math.sqrt(th)),
-            n1c=o.n1_pct / math.sqrt(th), n2c=o.n2_pct / math.sqrt(th),
-            fg_core=(o.thrust_core_lbf + o.w2_lbm_s * core * ram_v) / de,
-            fg_bypass=(o.thrust_bypass_lbf + o.w2_lbm_s * (1.0 - core) * ram_v) / de,
-            w2c=o.w2_lbm_s * math.sqrt(th) / de, core_frac=core,
-            egt=o.t45_degR / th, p3=o.p3_psia / de, tm=s.tm_burner_degR / th,
-            tau_n1=tau_n1, tau_n2=tau_n2, **table,
-            ))
+    # near idle: the same engine's steady states with its idle governors set otherwise (the
+    # operating line continues below idle, and between the idle and the first levers' points)
+    engines = [(_idle_moved(at, f), 0.0) for f in IDLE_FRACS] + [(at, lev) for lev in LEVERS]
+    for eng, lev in engines:
+        try:
+            pts.append(_point(at, eng, lev, fc, th, de))
+        except (RuntimeError, ValueError):
+            if eng is at:
+                raise
+            # below idle the cycle may not balance at this condition: the curve starts higher
+            continue
     # levers below the idle governor's reach give the same point: keep a strictly rising fuel
+    pts.sort(key=lambda p: p["wfc"])
     curve = [pts[0]]
     for p in pts[1:]:
         if p["wfc"] > curve[-1]["wfc"] * 1.002:
@@ -135,6 +126,13 @@ def _node(at, alt_ft: float, mach: float) -> dict:
     if len(curve) < 3:
         raise ConfigError(f"{at.p.name}: fewer than 3 distinct steady points at {alt_ft:g} ft "
                           f"M{mach:g}")
+    # the gross thrust with the fan off its steady speed, less the steady gross thrust at that fan
+    # speed (the curve's, continued linearly past its ends): what the core adds or lacks
+    n1s = np.array([p["n1c"] for p in curve])
+    fgs = np.array([p["fg_core"] + p["fg_bypass"] for p in curve])
+    for p in curve:
+        for i, d in enumerate(N1_OFFSETS):
+            p[f"dfg_d{i}"] = p.pop(f"fgh_d{i}") - _interp_linear(p["n1c"] * (1.0 + d), n1s, fgs)
     out = {k: [] for k in FIELDS}
     for p in curve:
         for key in ("tau_n1", "tau_n2"):
@@ -148,6 +146,99 @@ def _node(at, alt_ft: float, mach: float) -> dict:
         for k in FIELDS[12:]:
             out[k].append(p[k])
     out["alt_ft"], out["mach"] = alt_ft, mach
+    return out
+
+
+def _point(at, eng, lev: float, fc, th: float, de: float) -> dict:
+    """One steady point of a curve (engine eng at lever lev) and its responses, computed
+    with the aerothermo engine at."""
+    inp = EngineInputs(lev, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+    s, o = eng.initial_state(inp)
+    # each spool's own time constant: its speed perturbed, fuel and the other speed held
+    d1 = held(at, s._replace(n1_rpm=s.n1_rpm * (1.0 + SPEED_STEP)), inp)
+    d2 = held(at, s._replace(n2_rpm=s.n2_rpm * (1.0 + SPEED_STEP)), inp)
+    tau_n1 = -SPEED_STEP * s.n1_rpm / d1.n1dot_rpm_s
+    tau_n2 = -SPEED_STEP * s.n2_rpm / d2.n2dot_rpm_s
+    table = fuel_table(at, s, o, inp, th, de)
+    table.update(fan_offset_table(at, s, o, inp, th, de))
+    # the burner metal colder than steady (as after a slam) takes heat from the gas: N2's
+    # rate and EGT per degree of metal temperature, speeds and fuel held (the TM lag of Eq. 10)
+    dm = held(at, s._replace(tm_burner_degR=s.tm_burner_degR - METAL_STEP_DEGR), inp)
+    table["n2dot_tm"] = -100.0 * dm.n2dot_rpm_s / at.p.n2_design_rpm / math.sqrt(th) \
+        / (METAL_STEP_DEGR / th)
+    table["n1dot_tm"] = -100.0 * dm.n1dot_rpm_s / at.p.n1_design_rpm / math.sqrt(th) \
+        / (METAL_STEP_DEGR / th)
+    table["egt_tm"] = -(dm.t45_degR - o.t45_degR) / th / (METAL_STEP_DEGR / th)
+    ram_v = fc.v0_ft_s / G_LBM_FT_PER_LBF_S2
+    fg_m = dm.thrust_lbf + dm.w2_lbm_s * ram_v - (o.thrust_lbf + o.w2_lbm_s * ram_v)
+    table["dfg_tm"] = -fg_m / de / (METAL_STEP_DEGR / th)
+    table["dp3_tm"] = -(dm.p3_psia - o.p3_psia) / de / (METAL_STEP_DEGR / th)
+    for sub, sub_inp in (("bleed", replace(inp, bleed_frac=BLEED_REF_FRAC)),
+                         ("offtake", replace(inp, offtake_hp=OFFTAKE_REF_HP))):
+        table.update(subsystem_offsets(at, s, o, sub_inp, th, de, tau_n1, table, sub))
+    core = 1.0 / (1.0 + o.bpr)
+    return dict(
+        wf=o.wf_pph, wfc=o.wf_pph / (de * math.sqrt(th)),
+        n1c=o.n1_pct / math.sqrt(th), n2c=o.n2_pct / math.sqrt(th),
+        fg_core=(o.thrust_core_lbf + o.w2_lbm_s * core * ram_v) / de,
+        fg_bypass=(o.thrust_bypass_lbf + o.w2_lbm_s * (1.0 - core) * ram_v) / de,
+        w2c=o.w2_lbm_s * math.sqrt(th) / de, core_frac=core,
+        egt=o.t45_degR / th, p3=o.p3_psia / de, tm=s.tm_burner_degR / th,
+        tau_n1=tau_n1, tau_n2=tau_n2, **table,
+    )
+
+
+def _idle_moved(at, frac: float):
+    """The aerothermo engine with its idle governors (minimum N2, N1 demand at idle) at frac of
+    their settings and its minimum-fuel limits (flow, deceleration schedule) halved so that they
+    do not hold it above the governed point: to reach the steady operating line near idle."""
+    c = at.p.control
+    return type(at)(replace(at.p, control=replace(
+        c, n2_min_pct=c.n2_min_pct * frac, n1c_idle_pct=c.n1c_idle_pct * frac,
+        wf_min_pph=0.5 * c.wf_min_pph, ru_decel=tuple(0.5 * v for v in c.ru_decel))))
+
+
+def _interp_linear(x, xs, ys):
+    """np.interp with the end segments continued."""
+    if x < xs[0]:
+        return ys[0] + (x - xs[0]) * (ys[1] - ys[0]) / (xs[1] - xs[0])
+    if x > xs[-1]:
+        return ys[-1] + (x - xs[-1]) * (ys[-1] - ys[-2]) / (xs[-1] - xs[-2])
+    return float(np.interp(x, xs, ys))
+
+
+def fan_offset_table(at, s, o, inp, th: float, de: float) -> dict:
+    """With N2 and the fuel held and the fan at N1_OFFSETS off its steady speed: both spools'
+    corrected rates (%/s), the changes of EGT and P3 and the gross thrust (corrected; made relative
+    to the steady curve by the caller). Where the cycle does not balance that far off, each value
+    continues the line through the nearer offsets."""
+    rth = math.sqrt(th)
+    ram_v = inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
+    rows = []
+    for d in N1_OFFSETS:
+        try:
+            with np.errstate(all="ignore"):
+                r = held(at, s._replace(n1_rpm=s.n1_rpm * (1.0 + d)), inp)
+            v = (100.0 * r.n2dot_rpm_s / at.p.n2_design_rpm / rth,
+                 100.0 * r.n1dot_rpm_s / at.p.n1_design_rpm / rth,
+                 (r.thrust_lbf + r.w2_lbm_s * ram_v) / de, (r.t45_degR - o.t45_degR) / th,
+                 (r.p3_psia - o.p3_psia) / de)
+            v = tuple(float(x) for x in v)
+            if not all(math.isfinite(x) for x in v):
+                raise ValueError
+        except (RuntimeError, ValueError, TypeError, ZeroDivisionError, OverflowError):
+            v = None
+        rows.append(v)
+    fg0 = (o.thrust_lbf + o.w2_lbm_s * ram_v) / de
+    pts = [(0.0, (0.0, 0.0, fg0, 0.0, 0.0))] + [(d, v) for d, v in zip(N1_OFFSETS, rows) if v]
+    for k, (d, v) in enumerate(zip(N1_OFFSETS, rows)):
+        if v is None:
+            (da, va), (db, vb) = sorted(pts, key=lambda p: abs(p[0] - d))[:2]
+            rows[k] = tuple(a + (d - da) * (b - a) / (db - da) for a, b in zip(va, vb))
+    out = {}
+    for j, name in enumerate(("n2dot", "n1dot", "fgh", "degt", "dp3")):
+        for i in range(len(N1_OFFSETS)):
+            out[f"{name}_d{i}"] = rows[i][j]
     return out
 
 
@@ -169,8 +260,8 @@ def subsystem_offsets(at, s, o, inp_sub, th, de, tau_n1, table, sub) -> dict:
     d_n2 = 100.0 * r.n2dot_rpm_s / at.p.n2_design_rpm / rth
     d_n1 = 100.0 * r.n1dot_rpm_s / at.p.n1_design_rpm / rth
     wfc = s.wf_pph / (de * rth)
-    q1 = FUEL_RATIOS[1] - 1.0                                  # 0.4: the 1.4 x fuel point
-    per_wfc = lambda key: table[f"{key}_q1"] / (q1 * wfc)     # noqa: E731  (per corrected pph)
+    i14 = FUEL_RATIOS.index(1.4)                               # the 1.4 x fuel point
+    per_wfc = lambda key: table[f"{key}_q{i14}"] / (0.4 * wfc)  # noqa: E731  (per corrected pph)
     dwfc = -d_n2 / per_wfc("n2dot")
     return {f"{sub}_wfc": dwfc,
             f"{sub}_n1c": tau_n1 * (d_n1 + per_wfc("n1dot") * dwfc),
@@ -208,7 +299,7 @@ def fuel_table(at, s, o, inp, th: float, de: float) -> dict:
             rows[k] = tuple(a + (q - qa) * (b - a) / (qb - qa) for a, b in zip(va, vb))
     out = {}
     for j, name in enumerate(("n2dot", "n1dot", "dfg", "degt", "dp3")):
-        for i in range(3):
+        for i in range(len(FUEL_RATIOS)):
             out[f"{name}_q{i}"] = rows[i][j]
     return out
 
@@ -220,10 +311,14 @@ def write_toml(path: Path, nodes: list[dict], provenance: dict, alts=ALT_FT,
              "# Corrected values: wfc = Wf / (delta2 sqrt(theta2)) pph; n1c, n2c = N / sqrt(theta2) %;",
              "# fg_* = gross thrust / delta2 lbf; w2c = W2 sqrt(theta2) / delta2 lbm/s, core_frac its",
              "# core share; egt = T45 / theta2, tm = burner metal / theta2 degR;",
-             "# p3 / delta2 psia; tau_* s; at 0.6, 1.4, 2.0 x the steady fuel with the speeds held",
-             "# (_q0, _q1, _q2): n2dot, n1dot = N2c, N1c rates %/s, dfg, degt, dp3 = changes of",
-             "# gross thrust, EGT, P3; n2dot_n1, p3_n1, egt_n1: per % N1c at held N2; n2dot_tm,",
-             "# egt_tm: per degR of burner metal; bleed_*, offtake_*: offsets at this N2 per",
+             "# p3 / delta2 psia; tau_* s; with the speeds held and the fuel at "
+             + ", ".join(f"{q:g}" for q in FUEL_RATIOS) + " x the steady",
+             "# fuel (_q0.._q4): n2dot, n1dot = N2c, N1c rates %/s, dfg, degt, dp3 = changes of",
+             "# gross thrust, EGT, P3; with the fan at "
+             + ", ".join(f"{d:+g}" for d in N1_OFFSETS) + " of its steady speed, N2 and",
+             "# fuel held (_d0.._d5): the same rates and changes (dfg: gross thrust less the",
+             "# steady gross thrust at that fan speed); n2dot_tm, n1dot_tm, egt_tm, dfg_tm,",
+             "# dp3_tm: per degR of burner metal; bleed_*, offtake_*: offsets at this N2 per",
              f"# {BLEED_REF_FRAC:g} customer bleed and {OFFTAKE_REF_HP:g} hp offtake.", "",
              "[provenance]"]
     for k, v in provenance.items():
@@ -283,4 +378,22 @@ def main(args) -> int:
     write_toml(out, nodes, prov, alts, machs)
     print(f"{out}: {len(nodes)} flight conditions x up to {len(LEVERS)} power settings in "
           f"{time.perf_counter() - t0:.1f} s")
+    t1 = time.perf_counter()
+    from . import subidle_tables as st
+
+    def progress_low(k, n):
+        if show:
+            print(f"\r  [{'#' * (30 * k // n):<30}] {k}/{n} sub-idle slices", end="",
+                  file=sys.stderr)
+        elif k % 20 == 0 or k == n:
+            print(f"  {k}/{n} sub-idle slices", file=sys.stderr)
+
+    table, filled = st.generate(eng, progress_low)
+    if show:
+        print(file=sys.stderr)
+    out_low = out.with_name(out.stem + "_subidle" + out.suffix)
+    st.write_toml(out_low, table, filled, dict(prov, generator="plugin.tf.subidle_tables",
+                                              generator_version=st.VERSION))
+    print(f"{out_low}: {table[..., 0].size} sub-idle points ({len(filled)} filled by "
+          f"extrapolation) in {time.perf_counter() - t1:.1f} s")
     return 0

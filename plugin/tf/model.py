@@ -15,92 +15,91 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
-from dataclasses import dataclass
+from dataclasses import dataclass, make_dataclass
 from pathlib import Path
 from typing import NamedTuple
+
+import numpy as np
 
 from ..config import ConfigError, open_section
 from ..interfaces import EngineInputs
 from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
-from .generate import BLEED_REF_FRAC, FIELDS, OFFTAKE_REF_HP
+from .generate import BLEED_REF_FRAC, FIELDS, FUEL_RATIOS, N1_OFFSETS, OFFTAKE_REF_HP
 
 
-@dataclass(frozen=True, slots=True)
-class Curve:
-    """One flight condition's baselines (arrays over its steady points; plugin/tf/generate.py)."""
-    wfc: tuple
-    n1c: tuple
-    n2c: tuple
-    fg_core: tuple
-    fg_bypass: tuple
-    w2c: tuple
-    core_frac: tuple
-    egt: tuple
-    p3: tuple
-    tm: tuple
-    tau_n1: tuple
-    tau_n2: tuple
-    n2dot_n1: tuple
-    p3_n1: tuple
-    egt_n1: tuple
-    n2dot_tm: tuple
-    egt_tm: tuple
-    n2dot_q0: tuple
-    n2dot_q1: tuple
-    n2dot_q2: tuple
-    n1dot_q0: tuple
-    n1dot_q1: tuple
-    n1dot_q2: tuple
-    dfg_q0: tuple
-    dfg_q1: tuple
-    dfg_q2: tuple
-    degt_q0: tuple
-    degt_q1: tuple
-    degt_q2: tuple
-    dp3_q0: tuple
-    dp3_q1: tuple
-    dp3_q2: tuple
-    bleed_wfc: tuple
-    bleed_n1c: tuple
-    bleed_egt: tuple
-    bleed_p3: tuple
-    bleed_fg: tuple
-    offtake_wfc: tuple
-    offtake_n1c: tuple
-    offtake_egt: tuple
-    offtake_p3: tuple
-    offtake_fg: tuple
+# One flight condition's baselines: arrays over its steady points (plugin/tf/generate.py FIELDS)
+Curve = make_dataclass("Curve", [(f, tuple) for f in FIELDS], frozen=True, slots=True)
+Curve.__doc__ = "One flight condition's baselines (arrays over its steady points)."
+
+# The quantities scheduled on N2, in the order _on_n2 returns them. Each large-signal response
+# is a group of values over its knots with the zero of its steady point inserted ("zero"), so that
+# one piecewise-linear lookup (_pwl) reads it in place.
+_RESPONSES = ("n2dot", "n1dot", "dfg", "degt", "dp3")
+Q_KNOTS = tuple(sorted(FUEL_RATIOS + (1.0,)))        # fuel over the steady fuel at this N2
+D_KNOTS = tuple(sorted(N1_OFFSETS + (0.0,)))         # fan speed off its steady value, fraction
 
 
-# the quantities scheduled on N2, in the order _on_n2 returns them (indices used in step and _out)
-ON_N2 = ("tau_n1", "tau_n2", "n1c", "wfc", "egt", "p3", "tm", "n2dot_q0", "n2dot_q1", "n2dot_q2",
-         "dfg_q0", "dfg_q1", "dfg_q2", "degt_q0", "degt_q1", "degt_q2", "dp3_q0", "dp3_q1",
-         "dp3_q2", "n2dot_tm", "egt_tm", "n2dot_n1", "p3_n1", "egt_n1",
-         "bleed_wfc", "bleed_n1c", "bleed_egt", "bleed_p3", "bleed_fg",
-         "offtake_wfc", "offtake_n1c", "offtake_egt", "offtake_p3", "offtake_fg")
-
-ON_N1 = ("fg_core", "fg_bypass", "w2c", "core_frac", "tau_n1", "n1dot_q0", "n1dot_q1", "n1dot_q2")
+def _group(prefix: str, n: int, zero_at: int) -> tuple:
+    names = [f"{prefix}{i}" for i in range(n)]
+    return tuple(names[:zero_at]) + ("zero",) + tuple(names[zero_at:])
 
 
-def _direct(q: float, y0: float, y1: float, y2: float) -> float:
-    """A response tabulated at 0.6, 1.4 and 2 times the steady fuel (zero at 1), at ratio q:
-    piecewise linear, the end pieces continued."""
-    if q >= 1.4:
-        return y1 + (q - 1.4) / 0.6 * (y2 - y1)
-    if q >= 1.0:
-        return (q - 1.0) / 0.4 * y1
-    return (1.0 - q) / 0.4 * y0
+ON_N2 = ("tau_n1", "tau_n2", "n1c", "wfc", "egt", "p3", "tm", "n2dot_tm", "n1dot_tm", "egt_tm",
+         "dfg_tm", "dp3_tm", "bleed_wfc", "bleed_n1c", "bleed_egt", "bleed_p3", "bleed_fg",
+         "offtake_wfc", "offtake_n1c", "offtake_egt", "offtake_p3", "offtake_fg") \
+    + sum((_group(f"{y}_q", len(FUEL_RATIOS), Q_KNOTS.index(1.0)) for y in _RESPONSES), ()) \
+    + sum((_group(f"{y}_d", len(N1_OFFSETS), D_KNOTS.index(0.0)) for y in _RESPONSES), ())
+(I_TAU_N1, I_TAU_N2, I_N1C, I_WFC, I_EGT, I_P3, I_TM, I_N2DOT_TM, I_N1DOT_TM, I_EGT_TM,
+ I_DFG_TM, I_DP3_TM, I_B_WFC, I_B_N1C, I_B_EGT, I_B_P3, I_B_FG, I_O_WFC, I_O_N1C, I_O_EGT, I_O_P3,
+ I_O_FG) = range(22)
+# where each response group starts
+Q = {y: ON_N2.index(f"{y}_q0") for y in _RESPONSES}
+D = {y: ON_N2.index(f"{y}_d0") for y in _RESPONSES}
+Q_N2DOT, Q_N1DOT, Q_DFG, Q_DEGT, Q_DP3 = (Q[y] for y in _RESPONSES)
+D_N2DOT, D_N1DOT, D_DFG, D_DEGT, D_DP3 = (D[y] for y in _RESPONSES)
+
+ON_N1 = ("fg_core", "fg_bypass", "w2c", "core_frac", "tau_n1")
+
+
+def _pwl(x: float, xs: tuple, ys, at: int) -> float:
+    """Piecewise-linear in x over knots xs of the values ys[at:at + len(xs)], the end pieces
+    continued."""
+    i, f = _knot(x, xs)
+    return _grp(ys, at + i, f)
+
+
+def _knot(x: float, xs: tuple):
+    """Segment of the knots xs that x lies on (the end ones beyond them) and its fraction."""
+    n = len(xs) - 2
+    i = bisect_right(xs, x) - 1
+    i = 0 if i < 0 else n if i > n else i
+    x0 = xs[i]
+    return i, (x - x0) / (xs[i + 1] - x0)
+
+
+def _grp(ys, j: int, f: float) -> float:
+    y0 = ys[j]
+    return y0 + f * (ys[j + 1] - y0)
+
+
+EXTEND_FRAC = 0.1      # how far beyond its ends a curve extends linearly, as part of its span
 
 
 def _seg(xs, x):
     """Segment index and fraction of x in the increasing xs. Beyond the ends the end segments
-    extend linearly, by at most one segment: flight conditions between grid nodes put idle (each
-    node's first point) and maximum a little outside some nodes' curves."""
+    extend linearly, by at most EXTEND_FRAC of the curve's span (then the value holds):
+    flight conditions between grid nodes put idle (each node's first point) and maximum a little
+    outside some nodes' curves. (Not by a number of segments: a limiter can leave a short last
+    one.)"""
     i = bisect_right(xs, x) - 1
     n = len(xs) - 2
-    i = 0 if i < 0 else n if i > n else i
-    f = (x - xs[i]) / (xs[i + 1] - xs[i])
-    return i, (-1.0 if f < -1.0 else 2.0 if f > 2.0 else f)
+    if i < 0:
+        x = max(x, xs[0] - EXTEND_FRAC * (xs[-1] - xs[0]))
+        i = 0
+    elif i > n:
+        x = min(x, xs[-1] + EXTEND_FRAC * (xs[-1] - xs[0]))
+        i = n
+    return i, (x - xs[i]) / (xs[i + 1] - xs[i])
 
 
 def _at(ys, i, f):
@@ -115,7 +114,10 @@ class TFParams:
     alt_ft: tuple
     mach: tuple
     nodes: tuple            # Curve per (alt, Mach), alt-major
-    rows_n2: tuple          # per node, per point: the ON_N2 values (one interpolation for all)
+    table_n2: object        # numpy [node, point, ON_N2 value] (_pad): one gather reads the rows
+                            # of all four nodes around a flight condition
+    table_n2_flat: object   # the same as [node x point, value]
+    table_n2_points: int
     rows_n1: tuple          # and the ON_N1 values
     control: object         # the aerothermo engine's EEC
     n1_design_rpm: float
@@ -195,6 +197,7 @@ class TFEngine:
     def __init__(self, params: TFParams, at) -> None:
         self.p = params
         self.at = at                      # the aerothermo engine it was generated from
+        self._w_key, self._w = None, None
 
     lever_default = property(lambda self: self.p.lever_default)
 
@@ -209,7 +212,17 @@ class TFEngine:
 
     # ------------------------------------------------------------- flight condition
     def _weights(self, inp: EngineInputs):
-        """The four grid nodes around this flight condition and their bilinear weights."""
+        """The four grid nodes around this flight condition and their bilinear weights:
+        ((node, weight) x 4, the node that carries all the weight or None, None). The last
+        flight condition's are kept."""
+        key = (inp.p2_psia, inp.t2_degR, inp.pamb_psia)
+        if key == self._w_key:
+            return self._w
+        w = self._weights_at(inp)
+        self._w_key, self._w = key, w
+        return w
+
+    def _weights_at(self, inp: EngineInputs):
         p = self.p
         pr = inp.p2_psia / p.inlet_recovery / inp.pamb_psia
         mach = math.sqrt(max(5.0 * (pr ** (2.0 / 7.0) - 1.0), 0.0)) if pr > 1.0 else 0.0
@@ -222,25 +235,29 @@ class TFEngine:
         fm = 0.0 if fm < 0.0 else 1.0 if fm > 1.0 else fm
         nm = len(p.mach)
         k = ia * nm + im
-        return ((k, (1 - fa) * (1 - fm)), (k + 1, (1 - fa) * fm), (k + nm, fa * (1 - fm)),
-                (k + nm + 1, fa * fm))
+        pairs = ((k, (1 - fa) * (1 - fm)), (k + 1, (1 - fa) * fm), (k + nm, fa * (1 - fm)),
+                 (k + nm + 1, fa * fm))
+        ones = [k for k, wt in pairs if wt == 1.0]     # on a grid node: its schedules alone
+        return tuple(q for q in pairs if q[1] != 0.0), (ones[0] if ones else None), None
 
     def _on_n2(self, w, n2c):
         """Everything scheduled on corrected N2 (ON_N2 order): time constants, steady N1, fuel,
-        EGT, P3, metal temperature and the direct-response tables."""
-        acc = None
+        EGT, P3, metal temperature and the large-signal response groups: each node's rows around
+        n2c, interpolated and blended over the flight condition's nodes in one numpy product."""
+        pairs, k1, wv = w
         nodes = self.p.nodes
-        rows = self.p.rows_n2
-        for k, wt in w:
-            if wt == 0.0:
-                continue
+        t = self.p.table_n2
+        if k1 is not None:                  # on a grid node
+            i, f = _seg(nodes[k1].n2c, n2c)
+            a = t[k1, i]
+            return (a + f * (t[k1, i + 1] - a)).tolist()
+        rows, cs = [], []
+        n = self.p.table_n2_points
+        for k, wt in pairs:
             i, f = _seg(nodes[k].n2c, n2c)
-            r0, r1 = rows[k][i], rows[k][i + 1]
-            if acc is None:
-                acc = [wt * (a + f * (b - a)) for a, b in zip(r0, r1)]
-            else:
-                acc = [x + wt * (a + f * (b - a)) for x, a, b in zip(acc, r0, r1)]
-        return acc
+            rows += (k * n + i, k * n + i + 1)
+            cs += (wt * (1.0 - f), wt * f)
+        return (np.array(cs) @ self.p.table_n2_flat[rows]).tolist()
 
     def _on_n1(self, w, n1c):
         """Scheduled on corrected N1 (ON_N1 order): gross thrusts, airflow, its core share, the
@@ -248,7 +265,7 @@ class TFEngine:
         acc = None
         nodes = self.p.nodes
         rows = self.p.rows_n1
-        for k, wt in w:
+        for k, wt in w[0]:
             if wt == 0.0:
                 continue
             i, f = _seg(nodes[k].n1c, n1c)
@@ -261,7 +278,7 @@ class TFEngine:
 
     def _n2_at_fuel(self, w, wfc):
         n2 = 0.0
-        for k, wt in w:
+        for k, wt in w[0]:
             c = self.p.nodes[k]
             i, f = _seg(c.wfc, wfc)
             n2 += wt * _at(c.n2c, i, f)
@@ -308,15 +325,15 @@ class TFEngine:
         x2 = self._n2_at_fuel(w, wfc)
         for _ in range(4 if kb or ko else 0):   # the steady N2 with the subsystems' fuel offset
             b = self._on_n2(w, x2)
-            x2 = self._n2_at_fuel(w, wfc - kb * b[24] - ko * b[29])
+            x2 = self._n2_at_fuel(w, wfc - kb * b[I_B_WFC] - ko * b[I_O_WFC])
         n2c = x2 if n2c is None else n2c
         b2 = self._on_n2(w, n2c)
-        x1 = b2[2] + kb * b2[25] + ko * b2[30]
+        x1 = b2[I_N1C] + kb * b2[I_B_N1C] + ko * b2[I_O_N1C]
         n1c = x1 if n1c is None else n1c
-        tmc = b2[6] if tmc is None else tmc
+        tmc = b2[I_TM] if tmc is None else tmc
         b1 = self._on_n1(w, n1c)
         out = self._out(inp, th, de, wfc, wf_pph, n1c, n2c, 0.0, 0.0, tmc, b2, b1)
-        s = TFState(n1c, n2c, x1, x2, tmc, b2[6], wf_pph, wf_pph / out.p3_psia, 0.0, 0.0,
+        s = TFState(n1c, n2c, x1, x2, tmc, b2[I_TM], wf_pph, wf_pph / out.p3_psia, 0.0, 0.0,
                     out.p3_psia, out.t45_degR, 0.0, out, b2, b1)
         return s, out
 
@@ -348,7 +365,7 @@ class TFEngine:
         w = self._weights(inp)
         wfc = wf / (de * rth)
         # N2 lags a target: its speed plus the rate that the fuel's departure from the steady fuel
-        # at that speed gives it (the aerothermo model's rates at 0.6, 1.4 and 2 times the steady
+        # at that speed gives it (the aerothermo model's rates at FUEL_RATIOS times the steady
         # fuel, speeds held) times its time constant: for small departures the baseline at the
         # fuel flow (Eq. 9's lag), for the large ones of a slam the aerothermo acceleration.
         # N1 lags its baseline at the lagged N2 (Eq. 10). Eq. 19 discretises both lags; N2's time
@@ -356,26 +373,35 @@ class TFEngine:
         # the schedules at the state's speeds come with the state (evaluated when it was made, at
         # that step's flight condition: at most one frame old)
         b0 = s.b_n2 or self._on_n2(w, s.n2c)
-        t2 = b0[1]
-        b1 = s.b_n1 or self._on_n1(w, s.n1c)   # the fan's time constant, rates at its own speed
+        t2 = b0[I_TAU_N2]
+        b1 = s.b_n1 or self._on_n1(w, s.n1c)   # the fan's time constant at its own speed
         t1 = b1[4]
         kb, ko = inp.bleed_frac / BLEED_REF_FRAC, inp.offtake_hp / OFFTAKE_REF_HP
-        x2 = s.n2c + t2 * (_direct(wfc / (b0[3] + kb * b0[24] + ko * b0[29]), b0[7], b0[8], b0[9])
-                           + b0[19] * (s.tmc - b0[6])       # metal colder than steady: slower
-                           + b0[21] * (s.n1c - b0[2]))      # fan behind its steady speed: slower
+        # N2's rate: the fuel's departure from the steady fuel at this N2, the metal colder or
+        # hotter than steady, and the fan off its steady speed at this N2, each from the
+        # aerothermo engine's large-signal response (speeds and fuel held: additive to within a
+        # few per cent of the rate in a slam)
+        n1_ss = b0[I_N1C] + kb * b0[I_B_N1C] + ko * b0[I_O_N1C]
+        q = wfc / (b0[I_WFC] + kb * b0[I_B_WFC] + ko * b0[I_O_WFC])
+        d = s.n1c / n1_ss - 1.0
+        x2 = s.n2c + t2 * (_pwl(q, Q_KNOTS, b0, Q_N2DOT) + b0[I_N2DOT_TM] * (s.tmc - b0[I_TM])
+                           + _pwl(d, D_KNOTS, b0, D_N2DOT))
         n2c = lag19(s.n2c, x2, s.x2, t2, dt_s)
         b2 = self._on_n2(w, n2c)
-        # N1 lags its baseline at the lagged N2, moved by the rate the fuel's departure gives it;
-        # its time constant and fuel rates at its own speed (the fan's operating point)
-        x1 = b2[2] + kb * b2[25] + ko * b2[30] \
-            + t1 * _direct(wfc / (b2[3] + kb * b2[24] + ko * b2[29]), b1[5], b1[6], b1[7])
+        # N1's rate at the lagged N2 from the same responses (its small-signal part is the lag
+        # to its baseline at that N2 with its own time constant, Eq. 10)
+        n1_ss = b2[I_N1C] + kb * b2[I_B_N1C] + ko * b2[I_O_N1C]
+        q = wfc / (b2[I_WFC] + kb * b2[I_B_WFC] + ko * b2[I_O_WFC])
+        d = s.n1c / n1_ss - 1.0
+        x1 = s.n1c + t1 * (_pwl(q, Q_KNOTS, b2, Q_N1DOT) + b2[I_N1DOT_TM] * (s.tmc - b2[I_TM])
+                           + _pwl(d, D_KNOTS, b2, D_N1DOT))
         n1c = lag19(s.n1c, x1, s.x1, t1, dt_s)
-        tmc = lag19(s.tmc, b2[6], s.xtm, p.soak_tau_s, dt_s)
+        tmc = lag19(s.tmc, b2[I_TM], s.xtm, p.soak_tau_s, dt_s)
         n1dot = (n1c - s.n1c) * rth * p.n1_design_rpm / 100.0 / dt_s
         n2dot = (n2c - s.n2c) * rth * p.n2_design_rpm / 100.0 / dt_s
         b1n = self._on_n1(w, n1c)
         out = self._out(inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1n)
-        new = TFState(n1c, n2c, x1, x2, tmc, b2[6], wf, ru, n1dot, n2dot, out.p3_psia,
+        new = TFState(n1c, n2c, x1, x2, tmc, b2[I_TM], wf, ru, n1dot, n2dot, out.p3_psia,
                       out.t45_degR, elapsed, out, b2, b1n)
         return new, out
 
@@ -384,13 +410,18 @@ class TFEngine:
         fc, fb, w2c, cf = b1[:4]
         kb, ko = inp.bleed_frac / BLEED_REF_FRAC, inp.offtake_hp / OFFTAKE_REF_HP
         # subsystem offsets (AIR4548B 4.5.1.3): customer bleed and HP offtake
-        off_egt, off_p3 = kb * b2[26] + ko * b2[31], kb * b2[27] + ko * b2[32]
-        fc = fc + kb * b2[28] + ko * b2[33]
-        q = wfc / (b2[3] + kb * b2[24] + ko * b2[29])   # fuel over the steady fuel here
-        dn1 = n1c - (b2[2] + kb * b2[25] + ko * b2[30])  # fan speed off its steady value
-        dfg = _direct(q, b2[10], b2[11], b2[12])
-        degt = _direct(q, b2[13], b2[14], b2[15]) + off_egt
-        dp3 = _direct(q, b2[16], b2[17], b2[18]) + off_p3
+        off_egt = kb * b2[I_B_EGT] + ko * b2[I_O_EGT]
+        off_p3 = kb * b2[I_B_P3] + ko * b2[I_O_P3]
+        fc = fc + kb * b2[I_B_FG] + ko * b2[I_O_FG]
+        # fuel over the steady fuel here, the fan off its steady speed here: where on their
+        # knots (shared by the three outputs' response groups)
+        iq, fq = _knot(wfc / (b2[I_WFC] + kb * b2[I_B_WFC] + ko * b2[I_O_WFC]), Q_KNOTS)
+        jd, fd = _knot(n1c / (b2[I_N1C] + kb * b2[I_B_N1C] + ko * b2[I_O_N1C]) - 1.0, D_KNOTS)
+        dtm = tmc - b2[I_TM]                  # metal hotter than steady here: more thrust
+        dfg = _grp(b2, Q_DFG + iq, fq) + _grp(b2, D_DFG + jd, fd) + b2[I_DFG_TM] * dtm
+        degt = _grp(b2, Q_DEGT + iq, fq) + _grp(b2, D_DEGT + jd, fd) + off_egt \
+            + b2[I_EGT_TM] * dtm
+        dp3 = _grp(b2, Q_DP3 + iq, fq) + _grp(b2, D_DP3 + jd, fd) + off_p3 + b2[I_DP3_TM] * dtm
         # net thrust: gross (the direct part of its response rides on the core) less the ram
         # drag of the airflow, computed, not tabulated (a small difference of large numbers)
         ram = w2c * de / math.sqrt(th) * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
@@ -400,10 +431,24 @@ class TFEngine:
         return TFOutputs(
             inp.lever, "run", n1c * rth * p.n1_design_rpm / 100.0,
             n2c * rth * p.n2_design_rpm / 100.0, n1c * rth, n2c * rth, n1dot, n2dot, wf,
-            (b2[5] + dp3 + b2[22] * dn1) * de,
-            (b2[4] + degt + b2[20] * (tmc - b2[6]) + b2[23] * dn1) * th, f_core, f_byp,
+            (b2[I_P3] + dp3) * de,
+            (b2[I_EGT] + degt) * th, f_core, f_byp,
             f_core + f_byp,
             tmc * th, False)
+
+
+def _pad(nodes):
+    """Each node's N2 schedules (ON_N2) as one numpy array [node, point, value], nodes with fewer
+    points padded by repeating their last one (never read: a node's segment index stays within
+    its own points)."""
+    n = max(len(c.wfc) for c in nodes)
+    table = np.empty((len(nodes), n, len(ON_N2)))
+    for k, c in enumerate(nodes):
+        rows = np.array([getattr(c, f) if f != "zero" else (0.0,) * len(c.wfc)
+                         for f in ON_N2]).T
+        table[k, :len(rows)] = rows
+        table[k, len(rows):] = rows[-1]
+    return table
 
 
 def load_tf(folder: Path, at) -> TFEngine:
@@ -449,11 +494,13 @@ def load_tf(folder: Path, at) -> TFEngine:
                                                    P_SL_PSIA, 0.0))
     w31 = o_idle.w2_lbm_s / (1.0 + o_idle.bpr) * (1.0 - ap.hpt_cooling_frac - ap.lpt_cooling_frac)
     soak_tau = ap.soak_metal_capacity_btu_degR / (ap.soak_h_gain * w31)
+    table = _pad(nodes)
     params = TFParams(
         name=ap.name + " (transfer-function model)", native_dt_s=ap.native_dt_s,
         inlet_recovery=ap.inlet_recovery, alt_ft=alts, mach=machs,
         nodes=tuple(nodes),
-        rows_n2=tuple(tuple(zip(*(getattr(c, f) for f in ON_N2))) for c in nodes),
+        table_n2=table, table_n2_flat=table.reshape(-1, len(ON_N2)),
+        table_n2_points=table.shape[1],
         rows_n1=tuple(tuple(zip(*(getattr(c, f) for f in ON_N1))) for c in nodes),
         control=ap.control, n1_design_rpm=ap.n1_design_rpm, n2_design_rpm=ap.n2_design_rpm,
         lever_default=ap.lever_default, input_ranges=ap.input_ranges,
