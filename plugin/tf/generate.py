@@ -37,7 +37,7 @@ GENERATOR_VERSION = "2"
 GENERATED = ("tf.toml", "tf_subidle.toml")      # this generator's outputs: not engine data
 ALT_FT = (0.0, 7500.0, 15000.0, 22500.0, 30000.0, 37500.0, 45000.0)
 MACH = (0.0, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9)
-LEVERS = (0.0, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
+LEVERS = (0.0, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 1.0)
 SPEED_STEP = 0.01
 METAL_STEP_DEGR = 50.0
 # steady points near idle: the idle governors at these fractions of their settings. Below idle:

@@ -48,7 +48,10 @@ ON_N2 = ("tau_n1", "tau_n2", "n1c", "wfc", "egt", "p3", "tm", "n2dot_tm", "n1dot
          "dfg_tm", "dp3_tm", "bleed_wfc", "bleed_n1c", "bleed_egt", "bleed_p3", "bleed_fg",
          "offtake_wfc", "offtake_n1c", "offtake_egt", "offtake_p3", "offtake_fg") \
     + sum((_group(f"{y}_q", len(FUEL_RATIOS), Q_KNOTS.index(1.0)) for y in _RESPONSES), ()) \
-    + sum((_group(f"{y}_d", len(N1_OFFSETS), D_KNOTS.index(0.0)) for y in _RESPONSES), ())
+    + sum((_group(f"{y}_d", len(N1_OFFSETS), D_KNOTS.index(0.0)) for y in _RESPONSES), ()) \
+    + ("fg_offset",)          # filled in at run time: the subsystems' gross-thrust offset
+I_FG_OFF = len(ON_N2) - 1
+_ZERO_COLUMNS = ("zero", "fg_offset")
 (I_TAU_N1, I_TAU_N2, I_N1C, I_WFC, I_EGT, I_P3, I_TM, I_N2DOT_TM, I_N1DOT_TM, I_EGT_TM,
  I_DFG_TM, I_DP3_TM, I_B_WFC, I_B_N1C, I_B_EGT, I_B_P3, I_B_FG, I_O_WFC, I_O_N1C, I_O_EGT, I_O_P3,
  I_O_FG) = range(22)
@@ -240,24 +243,35 @@ class TFEngine:
         ones = [k for k, wt in pairs if wt == 1.0]     # on a grid node: its schedules alone
         return tuple(q for q in pairs if q[1] != 0.0), (ones[0] if ones else None), None
 
-    def _on_n2(self, w, n2c):
+    def _on_n2(self, w, n2c, kb: float = 0.0, ko: float = 0.0):
         """Everything scheduled on corrected N2 (ON_N2 order): time constants, steady N1, fuel,
         EGT, P3, metal temperature and the large-signal response groups: each node's rows around
-        n2c, interpolated and blended over the flight condition's nodes in one numpy product."""
+        n2c, interpolated and blended over the flight condition's nodes in one numpy product.
+        With customer bleed (kb of BLEED_REF_FRAC) or offtake (ko of OFFTAKE_REF_HP), the steady
+        N1, fuel, EGT and P3 carry their offsets (AIR4548B 4.5.1.3) and I_FG_OFF the gross
+        thrust's."""
         pairs, k1, wv = w
         nodes = self.p.nodes
         t = self.p.table_n2
         if k1 is not None:                  # on a grid node
             i, f = _seg(nodes[k1].n2c, n2c)
             a = t[k1, i]
-            return (a + f * (t[k1, i + 1] - a)).tolist()
-        rows, cs = [], []
-        n = self.p.table_n2_points
-        for k, wt in pairs:
-            i, f = _seg(nodes[k].n2c, n2c)
-            rows += (k * n + i, k * n + i + 1)
-            cs += (wt * (1.0 - f), wt * f)
-        return (np.array(cs) @ self.p.table_n2_flat[rows]).tolist()
+            b = (a + f * (t[k1, i + 1] - a)).tolist()
+        else:
+            rows, cs = [], []
+            n = self.p.table_n2_points
+            for k, wt in pairs:
+                i, f = _seg(nodes[k].n2c, n2c)
+                rows += (k * n + i, k * n + i + 1)
+                cs += (wt * (1.0 - f), wt * f)
+            b = (np.array(cs) @ self.p.table_n2_flat[rows]).tolist()
+        if kb or ko:
+            b[I_N1C] += kb * b[I_B_N1C] + ko * b[I_O_N1C]
+            b[I_WFC] += kb * b[I_B_WFC] + ko * b[I_O_WFC]
+            b[I_EGT] += kb * b[I_B_EGT] + ko * b[I_O_EGT]
+            b[I_P3] += kb * b[I_B_P3] + ko * b[I_O_P3]
+            b[I_FG_OFF] = kb * b[I_B_FG] + ko * b[I_O_FG]
+        return b
 
     def _on_n1(self, w, n1c):
         """Scheduled on corrected N1 (ON_N1 order): gross thrusts, airflow, its core share, the
@@ -327,8 +341,8 @@ class TFEngine:
             b = self._on_n2(w, x2)
             x2 = self._n2_at_fuel(w, wfc - kb * b[I_B_WFC] - ko * b[I_O_WFC])
         n2c = x2 if n2c is None else n2c
-        b2 = self._on_n2(w, n2c)
-        x1 = b2[I_N1C] + kb * b2[I_B_N1C] + ko * b2[I_O_N1C]
+        b2 = self._on_n2(w, n2c, kb, ko)
+        x1 = b2[I_N1C]
         n1c = x1 if n1c is None else n1c
         tmc = b2[I_TM] if tmc is None else tmc
         b1 = self._on_n1(w, n1c)
@@ -372,27 +386,25 @@ class TFEngine:
         # constant is scheduled on corrected N2 (the match parameter), N1's on corrected N1.
         # the schedules at the state's speeds come with the state (evaluated when it was made, at
         # that step's flight condition: at most one frame old)
-        b0 = s.b_n2 or self._on_n2(w, s.n2c)
+        kb, ko = inp.bleed_frac / BLEED_REF_FRAC, inp.offtake_hp / OFFTAKE_REF_HP
+        b0 = s.b_n2 or self._on_n2(w, s.n2c, kb, ko)
         t2 = b0[I_TAU_N2]
         b1 = s.b_n1 or self._on_n1(w, s.n1c)   # the fan's time constant at its own speed
         t1 = b1[4]
-        kb, ko = inp.bleed_frac / BLEED_REF_FRAC, inp.offtake_hp / OFFTAKE_REF_HP
         # N2's rate: the fuel's departure from the steady fuel at this N2, the metal colder or
         # hotter than steady, and the fan off its steady speed at this N2, each from the
         # aerothermo engine's large-signal response (speeds and fuel held: additive to within a
         # few per cent of the rate in a slam)
-        n1_ss = b0[I_N1C] + kb * b0[I_B_N1C] + ko * b0[I_O_N1C]
-        q = wfc / (b0[I_WFC] + kb * b0[I_B_WFC] + ko * b0[I_O_WFC])
-        d = s.n1c / n1_ss - 1.0
+        q = wfc / b0[I_WFC]
+        d = s.n1c / b0[I_N1C] - 1.0
         x2 = s.n2c + t2 * (_pwl(q, Q_KNOTS, b0, Q_N2DOT) + b0[I_N2DOT_TM] * (s.tmc - b0[I_TM])
                            + _pwl(d, D_KNOTS, b0, D_N2DOT))
         n2c = lag19(s.n2c, x2, s.x2, t2, dt_s)
-        b2 = self._on_n2(w, n2c)
+        b2 = self._on_n2(w, n2c, kb, ko)
         # N1's rate at the lagged N2 from the same responses (its small-signal part is the lag
         # to its baseline at that N2 with its own time constant, Eq. 10)
-        n1_ss = b2[I_N1C] + kb * b2[I_B_N1C] + ko * b2[I_O_N1C]
-        q = wfc / (b2[I_WFC] + kb * b2[I_B_WFC] + ko * b2[I_O_WFC])
-        d = s.n1c / n1_ss - 1.0
+        q = wfc / b2[I_WFC]
+        d = s.n1c / b2[I_N1C] - 1.0
         x1 = s.n1c + t1 * (_pwl(q, Q_KNOTS, b2, Q_N1DOT) + b2[I_N1DOT_TM] * (s.tmc - b2[I_TM])
                            + _pwl(d, D_KNOTS, b2, D_N1DOT))
         n1c = lag19(s.n1c, x1, s.x1, t1, dt_s)
@@ -408,20 +420,15 @@ class TFEngine:
     def _out(self, inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1):
         p = self.p
         fc, fb, w2c, cf = b1[:4]
-        kb, ko = inp.bleed_frac / BLEED_REF_FRAC, inp.offtake_hp / OFFTAKE_REF_HP
-        # subsystem offsets (AIR4548B 4.5.1.3): customer bleed and HP offtake
-        off_egt = kb * b2[I_B_EGT] + ko * b2[I_O_EGT]
-        off_p3 = kb * b2[I_B_P3] + ko * b2[I_O_P3]
-        fc = fc + kb * b2[I_B_FG] + ko * b2[I_O_FG]
+        fc += b2[I_FG_OFF]                # the subsystems' offset (b2's steady values carry theirs)
         # fuel over the steady fuel here, the fan off its steady speed here: where on their
         # knots (shared by the three outputs' response groups)
-        iq, fq = _knot(wfc / (b2[I_WFC] + kb * b2[I_B_WFC] + ko * b2[I_O_WFC]), Q_KNOTS)
-        jd, fd = _knot(n1c / (b2[I_N1C] + kb * b2[I_B_N1C] + ko * b2[I_O_N1C]) - 1.0, D_KNOTS)
+        iq, fq = _knot(wfc / b2[I_WFC], Q_KNOTS)
+        jd, fd = _knot(n1c / b2[I_N1C] - 1.0, D_KNOTS)
         dtm = tmc - b2[I_TM]                  # metal hotter than steady here: more thrust
         dfg = _grp(b2, Q_DFG + iq, fq) + _grp(b2, D_DFG + jd, fd) + b2[I_DFG_TM] * dtm
-        degt = _grp(b2, Q_DEGT + iq, fq) + _grp(b2, D_DEGT + jd, fd) + off_egt \
-            + b2[I_EGT_TM] * dtm
-        dp3 = _grp(b2, Q_DP3 + iq, fq) + _grp(b2, D_DP3 + jd, fd) + off_p3 + b2[I_DP3_TM] * dtm
+        degt = _grp(b2, Q_DEGT + iq, fq) + _grp(b2, D_DEGT + jd, fd) + b2[I_EGT_TM] * dtm
+        dp3 = _grp(b2, Q_DP3 + iq, fq) + _grp(b2, D_DP3 + jd, fd) + b2[I_DP3_TM] * dtm
         # net thrust: gross (the direct part of its response rides on the core) less the ram
         # drag of the airflow, computed, not tabulated (a small difference of large numbers)
         ram = w2c * de / math.sqrt(th) * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
@@ -444,7 +451,7 @@ def _pad(nodes):
     n = max(len(c.wfc) for c in nodes)
     table = np.empty((len(nodes), n, len(ON_N2)))
     for k, c in enumerate(nodes):
-        rows = np.array([getattr(c, f) if f != "zero" else (0.0,) * len(c.wfc)
+        rows = np.array([getattr(c, f) if f not in _ZERO_COLUMNS else (0.0,) * len(c.wfc)
                          for f in ON_N2]).T
         table[k, :len(rows)] = rows
         table[k, len(rows):] = rows[-1]
