@@ -83,14 +83,14 @@ def engine_alone(name: str, steps: int, repeats: int,
     return us, info
 
 
-def engine_regimes(name: str, repeats: int) -> dict:
+def engine_regimes(name: str, repeats: int, model: str = "aerothermo") -> dict:
     """Median µs per step in each regime of one engine at its native step: a ground start from
     rest (crank, lightoff, start, run at idle), a rundown after cutoff, a windmill at 35,000 ft /
     M0.8. Each scenario is flown repeats times; a step counts towards the phase it ends in."""
     from .atmosphere import flight_condition
     from .engines import load_engine
     from .interfaces import EngineInputs
-    m = load_engine(name)
+    m = load_engine(name, model=model)
     if not hasattr(m, "low"):
         return {}
     dt = m.p.native_dt_s
@@ -216,7 +216,9 @@ def main(args) -> int:
         engines[f"{name}/{model}"] = statistics.median(us)
         if model == "aerothermo":
             infos[name] = info
-    regimes = {name: engine_regimes(name, repeats) for name in ("gexx", "cf6-class")}
+    regimes = {f"{name}/{model}": engine_regimes(name, repeats, model)
+               for name, model in (("gexx", "aerothermo"), ("cf6-class", "aerothermo"),
+                                   ("cf6-class", "tf"))}
     result = {"machine": machine(), "repeats": repeats, "jsbsim_b747_step_us": stock,
               "engine_regime_step_us": regimes,
               "frame_us": {"aerothermo": frame, "tf": frame_tf},
@@ -247,6 +249,9 @@ def print_table(result: dict) -> None:
           f"{frame_tf / stock:6.1f} x")
     for k, v in result["engine_step_us"].items():
         print(f"  {k} engine step alone:{'':>{21 - len(k)}} {v:8.1f} us {v / stock:6.1f} x")
+    steps = result["engine_step_us"]
+    print(f"  cf6-class TF step / aerothermo step: "
+          f"{100.0 * steps['cf6-class/tf'] / steps['cf6-class/aerothermo']:.1f} %")
     d = infos["cf6-class"]
     print(f"  cf6-class balance: {d['passes']} passes per step, Jacobian recomputed in "
           f"{d['refresh_pct']:.2f} % of steps ({d['evaluations_per_step']:.2f} evaluations per "

@@ -30,8 +30,10 @@ PROMOTE_AFTER_S = 10.0        # sustained margin before one is promoted back
 
 def _switch_state(s, src, dst, inp):
     """dst's state continuing src's state s (both full-range engines of the same engine)."""
-    if s.regime != FULL:                         # below idle: the same low-speed model and state
-        return s._replace(full=None)
+    if s.regime != FULL:         # below idle: the same speeds, flame, starter; dst's gas path
+        o = s.last_out
+        return s._replace(full=None, x=tuple(dst.low_x_from(s, inp)),
+                          blend=(), blend_from=(o.thrust_lbf, o.egt_degR))
     o = s.last_out
     n1, n2 = src.ad.speeds(s.full)
     tm = src.ad.metal(s.full)

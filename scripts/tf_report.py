@@ -1,6 +1,7 @@
 """Issue 5 figures: the cf6-class transfer-function model against its aerothermo engine (steady
-grid, slams with Part 60 times, update rates, start and rundown) and the thrust and speed changes
-at a mid-slam model switch. Run: python scripts/tf_report.py"""
+grid, slams with Part 60 times, update rates), the thrust and speed changes at a mid-slam model
+switch, and below idle (start, hung start, rundown, windmill, relight). Run:
+python scripts/tf_report.py"""
 
 from __future__ import annotations
 
@@ -81,6 +82,56 @@ def main() -> None:
             worst_n = max(worst_n, abs(o2.n1_pct - o.n1_pct), abs(o2.n2_pct - o.n2_pct))
     print(f"mid-slam switches (6): thrust change beyond the frame's own {100 * worst_f / RATED:.2f} "
           f"% of rated, speeds {worst_n:.2f} % in the switch frame")
+    regimes()
+
+
+def _fly(m, alt, mach, running, events, until, dt=0.02):
+    fc = flight_condition(alt, mach, 0.0, m.p.inlet_recovery)
+    inp = EngineInputs(0.0, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, cutoff=not running)
+    for te, kv in events:
+        if te == 0:
+            inp = replace(inp, **kv)
+    s, o = m.initial_state(inp, running=running)
+    rows = [(0.0, o)]
+    for k in range(1, int(round(until / dt)) + 1):
+        t = (k - 1) * dt
+        for te, kv in events:
+            if te > 0 and te - dt / 2 <= t < te + dt / 2:
+                inp = replace(inp, **kv)
+        s, o = m.step(s, inp, dt)
+        rows.append((k * dt, o))
+    return rows
+
+
+def regimes() -> None:
+    """Below idle: the TF engine's table-based torque integration against the aerothermo engine's
+    low-speed gas path (the same transitions around both)."""
+    print("below idle, aerothermo -> TF:")
+    res = {}
+    for model in ("aerothermo", "tf"):
+        m = load_engine("cf6-class", model=model)
+        r = {}
+        rows = _fly(m, 0, 0, False, [(0, dict(starter=True, ignition=True)),
+                                     (10.0, dict(cutoff=False))], 90)
+        r["ground start, starter on to idle (s)"] = next(t for t, o in rows if o.phase == "run")
+        r["peak start EGT (degC)"] = max(o.egt_degR for _, o in rows) / 1.8 - 273.15
+        rows = _fly(m, 0, 0, False, [(0, dict(starter=True, ignition=True, start_air_psia=28.0)),
+                                     (10.0, dict(cutoff=False))], 90)
+        r["hung start at 28 psia start air, N2 (%)"] = rows[-1][1].n2_pct
+        rows = _fly(m, 0, 0, True, [(1.0, dict(cutoff=True))], 100)
+        r["rundown idle -> 5 % N2 (s)"] = next(t for t, o in rows if t > 1 and o.n2_pct < 5) - 1
+        for alt, mach in ((35000, 0.8), (10000, 0.5)):
+            o = _fly(m, alt, mach, True, [(0.5, dict(cutoff=True))], 100)[-1][1]
+            r[f"windmill {alt} ft M{mach}: N1 (%)"] = o.n1_pct
+            r[f"windmill {alt} ft M{mach}: N2 (%)"] = o.n2_pct
+        rows = _fly(m, 20000, 0.75, True, [(0.5, dict(cutoff=True)),
+                                           (60.5, dict(cutoff=False, ignition=True))], 120)
+        r["relight 20,000 ft M0.75, fuel on to idle (s)"] = next(
+            t for t, o in rows if t > 60.5 and o.phase == "run") - 60.5
+        res[model] = r
+    for k, a in res["aerothermo"].items():
+        b = res["tf"][k]
+        print(f"  {k}: {a:.1f} -> {b:.1f} ({100 * (b / a - 1):+.1f} %)")
 
 
 if __name__ == "__main__":

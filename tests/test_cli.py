@@ -86,6 +86,9 @@ def test_bench_reports_medians_and_machine():
     assert set(r["engine_step_us"]) == {"gexx/aerothermo", "cf6-class/aerothermo", "cf6-class/tf"}
     assert r["frame_us"]["tf"] > 0
     assert r["engine_details"]["cf6-class"]["passes"] == 3
+    # below idle the TF engine's regimes are timed too (its table-based torque integration)
+    assert {"crank", "start", "run", "windmill", "rundown"} <= \
+        set(r["engine_regime_step_us"]["cf6-class/tf"])
     # the readable table, printed from the same result
     import contextlib
     import io
@@ -96,6 +99,7 @@ def test_bench_reports_medians_and_machine():
     table = buf.getvalue()
     assert "machine:" in table and "stock JSBSim B747 step" in table and " x" in table
     assert "four cf6-class TF engines" in table and "per regime" in table
+    assert "TF step / aerothermo step" in table
 
 
 def test_table_a3_plot_script(tmp_path):

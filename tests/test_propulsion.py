@@ -86,3 +86,40 @@ def test_switch_mid_slam_is_bumpless(start, to, t_switch):
     assert p.active[0] == to
     assert abs(o2.thrust_lbf - o.thrust_lbf) <= natural + 0.01 * RATED_LBF
     assert abs(o2.n1_pct - o.n1_pct) <= 0.5 and abs(o2.n2_pct - o.n2_pct) <= 0.5
+
+
+@pytest.mark.parametrize("start,to", [("aerothermo", "tf"), ("tf", "aerothermo")])
+@pytest.mark.parametrize("t_switch", [5.0, 25.0])
+def test_switch_below_idle_is_bumpless_and_the_start_goes_on(start, to, t_switch):
+    """A ground start (starter and ignition at 0 s, fuel at 10 s) switched between the models
+    while cranking (5 s) or accelerating lit below idle (25 s): the gas path changes from the
+    aerothermo low-speed model to the TF's tables or back, thrust and speeds stay within the
+    bumpless limits in the switch frame, and the engine reaches idle."""
+    from plugin.interfaces import EngineInputs
+    from plugin.propulsion import Propulsion
+    p = Propulsion(["cf6-class"], start)
+    inp = EngineInputs(0.0, 14.696 * 0.997, 518.67, 14.696, cutoff=True, starter=True,
+                       ignition=True)
+    dt = 0.02
+    s, o = p.engine(0).initial_state(inp, running=False)
+    t, prev = 0.0, o
+    while t < t_switch - 1e-9:
+        if t >= 10.0:
+            inp = replace(inp, cutoff=False)
+        prev = o
+        s, o = p.step(0, s, inp, dt, t)
+        t += dt
+    assert o.phase == ("crank" if t_switch < 10.0 else "start")
+    natural = abs(o.thrust_lbf - prev.thrust_lbf)
+    s = p.switch(0, to, s, inp)
+    s, o2 = p.step(0, s, inp, dt, t)
+    assert p.active[0] == to and len(s.x) == (2 if to == "tf" else 4)   # the other gas path
+    assert abs(o2.thrust_lbf - o.thrust_lbf) <= natural + 0.01 * RATED_LBF
+    assert abs(o2.n1_pct - o.n1_pct) <= 0.5 and abs(o2.n2_pct - o.n2_pct) <= 0.5
+    assert not o2.off_map
+    while t < 90.0:
+        if t >= 10.0:
+            inp = replace(inp, cutoff=False)
+        s, o = p.step(0, s, inp, dt, t)
+        t += dt
+    assert o.phase == "run" and o.n2_pct == pytest.approx(58.0, abs=1.0)

@@ -341,6 +341,16 @@ class FullRangeEngine:
             new = self._to_full(new, inp, out)
         return new, out
 
+    def low_x_from(self, s: FullRangeState, inp: EngineInputs):
+        """This engine's low-speed unknowns for a low-speed state that may come from the other
+        model of the same engine (a switch below idle): kept when they are this model's kind,
+        else the table model's start or the gas path's similarity guess."""
+        if hasattr(self.low, "x_start"):
+            return (self.low.x_start()[0], s.qpc_btu_s) if len(s.x) != 2 else s.x
+        if len(s.x) == self.low.n_x:
+            return s.x
+        return self._fresh_guesses(s._replace(x=self._x_rest(inp)), inp, s.n1_rpm, s.n2_rpm)[1]
+
     def _fresh_guesses(self, s: FullRangeState, inp: EngineInputs, n1: float, n2: float):
         """Gas-path starting points from similarity with the anchor: flows in proportion to the
         spool speeds, pressures the last ones or the engine-face pressure."""

@@ -8,11 +8,16 @@ space model"): for each baseline point the balanced cycle is perturbed and gives
 - each spool's own time constant, its speed perturbed by 1 % with the fuel and the other spool held:
   tau = -dN / dNdot (the lags of Eq. 10: N2 lags its baseline at the fuel flow, N1 its baseline at
   the lagged N2);
-- with both speeds held and the fuel at 0.6, 1.4 and 2 times the steady fuel, N2's rate and the
-  immediate changes of gross thrust, EGT and P3: the large-signal direct (lead) part of each
-  response and the acceleration a slam gives (4.5.3.5: nonlinear torque integration).
+- with both speeds held and the fuel at FUEL_RATIOS times the steady fuel, both spools' rates and
+  the immediate changes of gross thrust, EGT and P3: the large-signal direct (lead) part of each
+  response and the acceleration a slam gives (4.5.3.5: nonlinear methods);
+- with N2 and the fuel held and the fan at N1_OFFSETS off its steady speed, the same: the fan
+  lagging in an acceleration, leading in a deceleration (Eq. 10's coupled lags, large-signal);
+- per degree of burner metal temperature (Eq. 10's TM lag), and the customer-bleed and offtake
+  offsets (4.5.1.3).
 
-The data go to ENGINE/tf.toml with their provenance (generator version, a hash of the engine's data
+The data go to ENGINE/tf.toml, and the sub-idle tables (plugin/tf/subidle_tables.py) to
+ENGINE/tf_subidle.toml, with their provenance (generator version, a hash of the engine's data
 files, the date). Deterministic: the same engine data give the same numbers.
 """
 

@@ -1,14 +1,17 @@
 """Transfer-function (TF) engine model, AIR4548B 4.5, generated from the aerothermo turbofan.
 
 Steady-state baselines: corrected outputs against corrected fuel flow on a grid of flight conditions
-(ENGINE/tf.toml, written by plugin/tf/generate.py). Transients: N2 lags its baseline at the current
-fuel flow and N1 its baseline at the lagged N2 (AIR4548B Eq. 9/10 lags, discretised by Eq. 19 so
-that the response does not depend on the update rate), time constants scheduled on corrected N2
-(the match parameter). Thrust, EGT and P3 follow their baselines at the lagged speeds (thrust on N1, the others
-on N2) plus their direct response to the fuel flow's departure from the steady fuel at those speeds:
-Eq. 9's lead in state form, Y = Y_ss(N) + D (Wf - Wf_ss(N)), whose lead/lag ratio is D over the
-baseline slope. The burner metal temperature lags its baseline with the heat-soak time constant.
-The same EEC as the aerothermo engine sits in front (plugin/control/fadec.py).
+(ENGINE/tf.toml, written by plugin/tf/generate.py). Transients: N2 and N1 lag (AIR4548B Eq. 9/10
+lags, discretised by Eq. 19 so that the response does not depend on the update rate; N2's time
+constant scheduled on corrected N2, the match parameter, N1's on corrected N1) targets made of
+their speed plus time constant times the rate the aerothermo engine gives at that point: from the
+fuel's departure from the steady fuel at this N2, the fan's departure from its steady speed here
+and the metal's from its steady temperature (large-signal tables from held balances; for small
+departures exactly the lag to the baseline). Thrust (on N1), EGT and P3 (on N2) follow their
+baselines plus the same three direct responses: Eq. 9's lead in state form,
+Y = Y_ss(N) + D (Wf - Wf_ss(N)). The burner metal lags its baseline with the heat-soak time
+constant. The same EEC as the aerothermo engine sits in front (plugin/control/fadec.py). Below idle
+the full-range wrapper runs the sub-idle tables (plugin/tf/subidle_tables.py).
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from __future__ import annotations
 import math
 from bisect import bisect_right
 from dataclasses import dataclass, make_dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import NamedTuple
 
@@ -121,6 +125,8 @@ class TFParams:
                             # of all four nodes around a flight condition
     table_n2_flat: object   # the same as [node x point, value]
     table_n2_points: int
+    table_n1_flat: object   # the ON_N1 values as [node x point, value]
+    table_n1_points: int
     rows_n1: tuple          # and the ON_N1 values
     control: object         # the aerothermo engine's EEC
     n1_design_rpm: float
@@ -275,20 +281,20 @@ class TFEngine:
 
     def _on_n1(self, w, n1c):
         """Scheduled on corrected N1 (ON_N1 order): gross thrusts, airflow, its core share, the
-        fan's time constant and fuel rates."""
-        acc = None
+        fan's time constant: on a grid node from its rows, else blended as _on_n2 does."""
+        pairs, k1, _ = w
         nodes = self.p.nodes
-        rows = self.p.rows_n1
-        for k, wt in w[0]:
-            if wt == 0.0:
-                continue
+        if k1 is not None:
+            i, f = _seg(nodes[k1].n1c, n1c)
+            r0, r1 = self.p.rows_n1[k1][i], self.p.rows_n1[k1][i + 1]
+            return [a + f * (b - a) for a, b in zip(r0, r1)]
+        rows, cs = [], []
+        n = self.p.table_n1_points
+        for k, wt in pairs:
             i, f = _seg(nodes[k].n1c, n1c)
-            r0, r1 = rows[k][i], rows[k][i + 1]
-            if acc is None:
-                acc = [wt * (a + f * (b - a)) for a, b in zip(r0, r1)]
-            else:
-                acc = [x + wt * (a + f * (b - a)) for x, a, b in zip(acc, r0, r1)]
-        return acc
+            rows += (k * n + i, k * n + i + 1)
+            cs += (wt * (1.0 - f), wt * f)
+        return (np.array(cs) @ self.p.table_n1_flat[rows]).tolist()
 
     def _n2_at_fuel(self, w, wfc):
         n2 = 0.0
@@ -444,15 +450,15 @@ class TFEngine:
             tmc * th, False)
 
 
-def _pad(nodes):
-    """Each node's N2 schedules (ON_N2) as one numpy array [node, point, value], nodes with fewer
+def _pad(nodes, names):
+    """Each node's schedules (names) as one numpy array [node, point, value], nodes with fewer
     points padded by repeating their last one (never read: a node's segment index stays within
     its own points)."""
     n = max(len(c.wfc) for c in nodes)
-    table = np.empty((len(nodes), n, len(ON_N2)))
+    table = np.empty((len(nodes), n, len(names)))
     for k, c in enumerate(nodes):
         rows = np.array([getattr(c, f) if f not in _ZERO_COLUMNS else (0.0,) * len(c.wfc)
-                         for f in ON_N2]).T
+                         for f in names]).T
         table[k, :len(rows)] = rows
         table[k, len(rows):] = rows[-1]
     return table
@@ -464,14 +470,22 @@ def load_tf(folder: Path, at) -> TFEngine:
     if not path.is_file():
         raise ConfigError(f"{path}: no transfer-function data; generate it with "
                           f"`python -m plugin tf-generate {folder.name}`")
+    from .generate import data_hash
+    st = path.stat()
+    provenance, alts, machs, nodes = _read_tf(path, st.st_mtime_ns, st.st_size)
+    if dict(provenance).get("engine_data_sha256") != data_hash(folder):
+        raise ConfigError(f"{path}: generated from other engine data than {folder}'s now; "
+                          f"regenerate with `python -m plugin tf-generate {folder.name}`")
+    return _engine(at, provenance, alts, machs, nodes)
+
+
+@lru_cache(maxsize=8)
+def _read_tf(path: Path, mtime_ns: int, size: int):
+    """tf.toml parsed and checked (kept per file version: the engines of an aircraft share it)."""
     top = open_section(path)
     prov = top.section("provenance")
     provenance = tuple((k, prov.take_str(k)) for k in list(prov.data))
     prov.finish()
-    from .generate import data_hash
-    if dict(provenance).get("engine_data_sha256") != data_hash(folder):
-        raise ConfigError(f"{path}: generated from other engine data than {folder}'s now; "
-                          f"regenerate with `python -m plugin tf-generate {folder.name}`")
     grid = top.section("grid")
     alts = grid.take_floats("alt_ft", min_len=2, increasing=True)
     machs = grid.take_floats("mach", min_len=2, increasing=True)
@@ -496,18 +510,24 @@ def load_tf(folder: Path, at) -> TFEngine:
         s.finish()
         nodes.append(Curve(**arrays))
     top.finish()
+    return provenance, alts, machs, tuple(nodes)
+
+
+def _engine(at, provenance, alts, machs, nodes) -> TFEngine:
     ap = at.p
     s_idle, o_idle = at.initial_state(EngineInputs(0.0, P_SL_PSIA * ap.inlet_recovery, T_SL_DEGR,
                                                    P_SL_PSIA, 0.0))
     w31 = o_idle.w2_lbm_s / (1.0 + o_idle.bpr) * (1.0 - ap.hpt_cooling_frac - ap.lpt_cooling_frac)
     soak_tau = ap.soak_metal_capacity_btu_degR / (ap.soak_h_gain * w31)
-    table = _pad(nodes)
+    table = _pad(nodes, ON_N2)
+    table1 = _pad(nodes, ON_N1)
     params = TFParams(
         name=ap.name + " (transfer-function model)", native_dt_s=ap.native_dt_s,
         inlet_recovery=ap.inlet_recovery, alt_ft=alts, mach=machs,
         nodes=tuple(nodes),
         table_n2=table, table_n2_flat=table.reshape(-1, len(ON_N2)),
-        table_n2_points=table.shape[1],
+        table_n2_points=table.shape[1], table_n1_flat=table1.reshape(-1, len(ON_N1)),
+        table_n1_points=table1.shape[1],
         rows_n1=tuple(tuple(zip(*(getattr(c, f) for f in ON_N1))) for c in nodes),
         control=ap.control, n1_design_rpm=ap.n1_design_rpm, n2_design_rpm=ap.n2_design_rpm,
         lever_default=ap.lever_default, input_ranges=ap.input_ranges,

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -159,13 +160,22 @@ def load_tables(path: Path, expect_sha256: str) -> Tables:
     if not path.is_file():
         raise ConfigError(f"{path}: no sub-idle transfer-function tables; generate them with "
                           f"`python -m plugin tf-generate {path.parent.name}`")
+    st = path.stat()
+    t = _read_tables(path, st.st_mtime_ns, st.st_size)
+    if t.provenance.get("engine_data_sha256") != expect_sha256:
+        raise ConfigError(f"{path}: generated from other engine data than {path.parent}'s now; "
+                          f"regenerate with `python -m plugin tf-generate {path.parent.name}`")
+    return t
+
+
+@lru_cache(maxsize=8)
+def _read_tables(path: Path, mtime_ns: int, size: int) -> Tables:
+    """The file parsed and checked (kept per file version: the engines of an aircraft share the
+    read-only arrays)."""
     top = open_section(path)
     prov = top.section("provenance")
     provenance = {k: prov.take_str(k) for k in list(prov.data)}
     prov.finish()
-    if provenance.get("engine_data_sha256") != expect_sha256:
-        raise ConfigError(f"{path}: generated from other engine data than {path.parent}'s now; "
-                          f"regenerate with `python -m plugin tf-generate {path.parent.name}`")
     ax = top.section("axes")
     axes = tuple(ax.take_floats(k, min_len=2, increasing=True)
                  for k in ("ram", "n2c_pct", "n1_ratio", "qc"))
@@ -187,6 +197,8 @@ def load_tables(path: Path, expect_sha256: str) -> Tables:
     vs.finish()
     top.finish()
     values = np.ascontiguousarray(np.array(cols).T.reshape(shape + (len(OUTPUTS),)))
+    values.setflags(write=False)
+    filled.setflags(write=False)
     return Tables(axes, values, filled, provenance)
 
 
