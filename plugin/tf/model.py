@@ -71,8 +71,13 @@ ON_N1 = ("fg_core", "fg_bypass", "w2c", "core_frac", "tau_n1")
 def _pwl(x: float, xs: tuple, ys, at: int) -> float:
     """Piecewise-linear in x over knots xs of the values ys[at:at + len(xs)], the end pieces
     continued."""
-    i, f = _knot(x, xs)
-    return _grp(ys, at + i, f)
+    n = len(xs) - 2
+    i = bisect_right(xs, x) - 1
+    i = 0 if i < 0 else n if i > n else i
+    x0 = xs[i]
+    j = at + i
+    y0 = ys[j]
+    return y0 + (x - x0) / (xs[i + 1] - x0) * (ys[j + 1] - y0)
 
 
 def _knot(x: float, xs: tuple):
@@ -82,11 +87,6 @@ def _knot(x: float, xs: tuple):
     i = 0 if i < 0 else n if i > n else i
     x0 = xs[i]
     return i, (x - x0) / (xs[i + 1] - x0)
-
-
-def _grp(ys, j: int, f: float) -> float:
-    y0 = ys[j]
-    return y0 + f * (ys[j + 1] - y0)
 
 
 EXTEND_FRAC = 0.1      # how far beyond its ends a curve extends linearly, as part of its span
@@ -177,6 +177,7 @@ class TFOutputs(NamedTuple):
     off_map: bool
     starter_engaged: bool = False
     lit: bool = True
+    opr: float = math.nan           # P3 / P2
 
     @property
     def egt_degR(self) -> float:
@@ -199,7 +200,7 @@ class TFEngine:
     kind = "turbofan-tf"
     spools = 2
     takes_offtake = True
-    extra_columns = ("n1_rpm", "n2_rpm", "n1dot_rpm_s", "n2dot_rpm_s", "p3_psia", "t45_degR",
+    extra_columns = ("n1_rpm", "n2_rpm", "n1dot_rpm_s", "n2dot_rpm_s", "p3_psia", "opr", "t45_degR",
                      "thrust_core_lbf", "thrust_bypass_lbf", "tm_burner_degR", "off_map")
     lever_range = (0.0, 1.0)
 
@@ -432,22 +433,27 @@ class TFEngine:
         iq, fq = _knot(wfc / b2[I_WFC], Q_KNOTS)
         jd, fd = _knot(n1c / b2[I_N1C] - 1.0, D_KNOTS)
         dtm = tmc - b2[I_TM]                  # metal hotter than steady here: more thrust
-        dfg = _grp(b2, Q_DFG + iq, fq) + _grp(b2, D_DFG + jd, fd) + b2[I_DFG_TM] * dtm
-        degt = _grp(b2, Q_DEGT + iq, fq) + _grp(b2, D_DEGT + jd, fd) + b2[I_EGT_TM] * dtm
-        dp3 = _grp(b2, Q_DP3 + iq, fq) + _grp(b2, D_DP3 + jd, fd) + b2[I_DP3_TM] * dtm
+        a, b = b2[Q_DFG + iq], b2[D_DFG + jd]
+        dfg = a + fq * (b2[Q_DFG + iq + 1] - a) + b + fd * (b2[D_DFG + jd + 1] - b) \
+            + b2[I_DFG_TM] * dtm
+        a, b = b2[Q_DEGT + iq], b2[D_DEGT + jd]
+        degt = a + fq * (b2[Q_DEGT + iq + 1] - a) + b + fd * (b2[D_DEGT + jd + 1] - b) \
+            + b2[I_EGT_TM] * dtm
+        a, b = b2[Q_DP3 + iq], b2[D_DP3 + jd]
+        dp3 = a + fq * (b2[Q_DP3 + iq + 1] - a) + b + fd * (b2[D_DP3 + jd + 1] - b) \
+            + b2[I_DP3_TM] * dtm
         # net thrust: gross (the direct part of its response rides on the core) less the ram
         # drag of the airflow, computed, not tabulated (a small difference of large numbers)
         ram = w2c * de / math.sqrt(th) * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
         f_core = (fc + dfg) * de - ram * cf
         f_byp = fb * de - ram * (1.0 - cf)
         rth = math.sqrt(th)
+        p3 = (b2[I_P3] + dp3) * de
         return TFOutputs(
             inp.lever, "run", n1c * rth * p.n1_design_rpm / 100.0,
-            n2c * rth * p.n2_design_rpm / 100.0, n1c * rth, n2c * rth, n1dot, n2dot, wf,
-            (b2[I_P3] + dp3) * de,
-            (b2[I_EGT] + degt) * th, f_core, f_byp,
-            f_core + f_byp,
-            tmc * th, False)
+            n2c * rth * p.n2_design_rpm / 100.0, n1c * rth, n2c * rth, n1dot, n2dot, wf, p3,
+            (b2[I_EGT] + degt) * th, f_core, f_byp, f_core + f_byp, tmc * th, False, False, True,
+            p3 / inp.p2_psia)
 
 
 def _pad(nodes, names):
