@@ -255,3 +255,16 @@ def test_tf_generate_writes_a_loadable_file(tmp_path, models):
     assert b.n1_pct == pytest.approx(a.n1_pct, rel=0.02)
     bad = run_cli("tf-generate", str(eng), "--alts", "0", check=False)
     assert bad.returncode == 2 and "at least two increasing" in bad.stderr
+
+
+def test_comparison_plot_script(tmp_path):
+    """scripts/plot_tf_vs_aerothermo.py draws both engines' traces in six panels."""
+    import subprocess
+    import sys
+    out = tmp_path / "tf.svg"
+    proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "plot_tf_vs_aerothermo.py"),
+                           str(out)], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    svg = out.read_text()
+    assert svg.startswith("<svg") and svg.count("<polyline") == 12
+    assert svg.count('stroke="#1f77b4"') == 6 and svg.count('stroke="#ff7f0e"') == 6

@@ -1,0 +1,122 @@
+"""The cf6-class transfer-function model against its aerothermo engine, as a picture: writes
+logs/tf_vs_aerothermo.svg (standard library only).
+
+    .venv/bin/python scripts/plot_tf_vs_aerothermo.py [OUT.svg]
+
+Six panels, the aerothermo engine (blue) and the TF engine (orange) on the same inputs: thrust,
+N1 and N2 through an idle -> maximum -> idle slam at sea-level static (throttle up at 1 s, down at
+20 s), thrust through the same slam at 35,000 ft / M0.80, and N2 and EGT through a ground start
+(starter and ignition at 0 s, fuel at 10 s: below idle the TF engine integrates torques on its
+tables). The numbers behind it: scripts/tf_report.py.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from plugin.atmosphere import flight_condition      # noqa: E402
+from plugin.engines import load_engine               # noqa: E402
+from plugin.interfaces import EngineInputs           # noqa: E402
+
+W, H, PAD = 420, 230, 60
+COLOURS = {"aerothermo": "#1f77b4", "tf": "#ff7f0e"}
+
+
+def condition(m, alt_ft: float, mach: float, **kw) -> EngineInputs:
+    fc = flight_condition(alt_ft, mach, 0.0, m.p.inlet_recovery)
+    return EngineInputs(0.0, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, **kw)
+
+
+def slam(m, alt_ft: float, mach: float, dt: float = 1 / 60, until: float = 40.0):
+    inp = condition(m, alt_ft, mach)
+    s, _ = m.initial_state(inp)
+    rows = []
+    for k in range(int(round(until / dt))):
+        t = k * dt
+        s, o = m.step(s, replace(inp, lever=1.0 if 1.0 <= t < 20.0 else 0.0), dt)
+        rows.append(((k + 1) * dt, o))
+    return rows
+
+
+def ground_start(m, dt: float = 0.05, until: float = 70.0):
+    inp = condition(m, 0.0, 0.0, cutoff=True, starter=True, ignition=True)
+    s, _ = m.initial_state(inp, running=False)
+    rows = []
+    for k in range(int(round(until / dt))):
+        if k * dt >= 10.0:
+            inp = replace(inp, cutoff=False)
+        s, o = m.step(s, inp, dt)
+        rows.append(((k + 1) * dt, o))
+    return rows
+
+
+def panel(x0: float, y0: float, title: str, unit: str, t_end: float, lines: dict) -> str:
+    ys = [y for line in lines.values() for _, y in line]
+    lo, hi = min(ys), max(ys)
+    span = (hi - lo) or 1.0
+    lo, hi = lo - 0.05 * span, hi + 0.05 * span
+
+    def px(t: float, y: float) -> tuple[float, float]:
+        return (x0 + PAD + (W - PAD - 10) * t / t_end,
+                y0 + H - 30 - (H - 50) * (y - lo) / (hi - lo))
+
+    parts = [f'<rect x="{x0 + PAD}" y="{y0 + 20}" width="{W - PAD - 10}" height="{H - 50}" '
+             'fill="none" stroke="#999"/>',
+             f'<text x="{x0 + PAD}" y="{y0 + 14}" font-size="13">{title}</text>']
+    for name, line in lines.items():
+        pts = " ".join(f"{a:.1f},{b:.1f}" for a, b in (px(t, y) for t, y in line))
+        parts.append(f'<polyline points="{pts}" fill="none" stroke="{COLOURS[name]}" '
+                     'stroke-width="1.3"/>')
+    for frac in (0.0, 0.5, 1.0):
+        v = lo + frac * (hi - lo)
+        _, b = px(0.0, v)
+        parts.append(f'<text x="{x0 + PAD - 4}" y="{b + 4:.1f}" font-size="10" '
+                     f'text-anchor="end">{v:.4g} {unit}</text>')
+    for k in range(5):
+        t = t_end * k / 4
+        a, _ = px(t, lo)
+        parts.append(f'<text x="{a:.1f}" y="{y0 + H - 14}" font-size="10" '
+                     f'text-anchor="middle">{t:g} s</text>')
+    return "\n".join(parts)
+
+
+def main(argv: list[str]) -> int:
+    out = Path(argv[0]) if argv else ROOT / "logs" / "tf_vs_aerothermo.svg"
+    runs = {}
+    for model in ("aerothermo", "tf"):
+        m = load_engine("cf6-class", model=model)
+        runs[model] = (slam(m, 0.0, 0.0), slam(m, 35000.0, 0.8), ground_start(m))
+    specs = [(0, "thrust_lbf", "SLS slam: net thrust", "lbf"),
+             (0, "n1_pct", "SLS slam: N1", "%"),
+             (0, "n2_pct", "SLS slam: N2", "%"),
+             (1, "thrust_lbf", "35,000 ft M0.80 slam: net thrust", "lbf"),
+             (2, "n2_pct", "ground start: N2", "%"),
+             (2, "egt_degR", "ground start: EGT", "degC")]
+    body = []
+    for i, (run, field, title, unit) in enumerate(specs):
+        lines = {}
+        for model, traces in runs.items():
+            rows = traces[run]
+            conv = (lambda v: v / 1.8 - 273.15) if unit == "degC" else (lambda v: v)
+            lines[model] = [(t, conv(getattr(o, field))) for t, o in rows]
+        t_end = runs["aerothermo"][run][-1][0]
+        body.append(panel((i % 2) * W, (i // 2) * H, title, unit, t_end, lines))
+    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{2 * W}" height="{3 * H + 24}" '
+           f'font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>\n'
+           + "\n".join(body)
+           + f'\n<text x="10" y="{3 * H + 16}" font-size="11">cf6-class: aerothermo engine '
+           f'(<tspan fill="{COLOURS["aerothermo"]}">blue</tspan>), transfer-function engine '
+           f'(<tspan fill="{COLOURS["tf"]}">orange</tspan>), same inputs</text></svg>\n')
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(svg)
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
