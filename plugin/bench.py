@@ -153,7 +153,8 @@ def plugin_frame(steps: int, repeats: int, record: bool = False,
     from .fly import load_installation
     from .interfaces import EngineInputs
     inst = load_installation("B747P")
-    models = [load_engine(t, model=model) for t in inst.engine_types]
+    by_type = {t: load_engine(t, model=model) for t in set(inst.engine_types)}
+    models = [by_type[t] for t in inst.engine_types]     # one model per type, as fly's
     fdm = jsbsim.FGFDMExec(str(REPO_ROOT), None)
     fdm.set_debug_level(0)
     bridge = Bridge(fdm, list(inst.feed_tanks))
@@ -163,12 +164,10 @@ def plugin_frame(steps: int, repeats: int, record: bool = False,
     bridge.after_load()
     dt = fdm.get_delta_t()
 
-    def inputs(m):
-        pamb, tamb, mach, v = bridge.flight_condition()
-        p2, t2 = engine_face(pamb, tamb, mach, m.p.inlet_recovery)
-        return EngineInputs(1.0, p2, t2, pamb, v)
-
-    states = [m.initial_state(inputs(m))[0] for m in models]
+    from .fly import _inputs
+    fc0 = bridge.flight_condition()
+    p2, t2 = engine_face(fc0[0], fc0[1], fc0[2], models[0].p.inlet_recovery)
+    states = [m.initial_state(EngineInputs(1.0, p2, t2, fc0[0], fc0[3]))[0] for m in models]
     recorder = None
     if record:
         import tempfile
@@ -178,11 +177,13 @@ def plugin_frame(steps: int, repeats: int, record: bool = False,
         recorder = Recorder(Path(tmp) / "bench.rrd", len(models))
     frame = [0]
 
-    def run(n):
+    def run(n):            # the frame of fly's loop: flight condition once, then each engine
         for _ in range(n):
+            fc = bridge.flight_condition()
             for i, m in enumerate(models):
-                bridge.commands(i)
-                states[i], o = m.step(states[i], inputs(m), dt)
+                _, cutoff, starter, ign, _ = bridge.commands(i)
+                inp = _inputs(m, fc, 1.0, cutoff, starter, ign)
+                states[i], o = m.step(states[i], inp, dt)
                 bridge.write(i, o, 0 if model == "aerothermo" else 1)
                 bridge.burn(i, o.fuel_flow_pph / 3600.0 * dt)
             frame[0] += 1

@@ -197,6 +197,8 @@ class FullRangeEngine:
     def clamp_inputs(self, inp: EngineInputs):
         out, msgs = self.full.clamp_inputs(inp)
         sa = inp.start_air_psia
+        if out is inp and (sa is None or 0.0 <= sa <= 200.0):
+            return inp, msgs
         if sa is not None and not (0.0 <= sa <= 200.0):
             msgs.append(f"start_air_psia = {sa:g} is outside 0..200 psia; set to "
                         f"{min(max(sa, 0.0), 200.0):g}")

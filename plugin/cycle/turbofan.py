@@ -229,6 +229,11 @@ class TurbofanEngine:
     def clamp_inputs(self, inp: EngineInputs) -> tuple[EngineInputs, list[str]]:
         p = self.p
         p2_lo, p2_hi, t2_lo, t2_hi, pa_lo, pa_hi = p.input_ranges
+        if 0.0 <= inp.lever <= 1.0 and p2_lo <= inp.p2_psia <= p2_hi \
+                and t2_lo <= inp.t2_degR <= t2_hi and pa_lo <= inp.pamb_psia <= pa_hi \
+                and 0.0 <= inp.bleed_frac <= p.bleed_max_frac \
+                and 0.0 <= inp.offtake_hp <= p.offtake_max_hp:
+            return inp, []                 # inside every range: as given (the per-frame path)
         msgs: list[str] = []
 
         def lim(name, v, lo, hi, unit=""):
