@@ -174,6 +174,10 @@ class FullRangeEngine:
         self.load_factor = getattr(scaling, "flow_factor", 1.0)
         self.low_params, self.anchor = adapter.anchor(full, data, mf)
         self.n1_design_rpm, self.n2_design_rpm = adapter.design_speeds(full)
+        # the N2 below which the full model is left, when it does not depend on the inlet
+        # temperature (turbofans: the EEC's physical minimum N2)
+        self._n2_down_rpm = data.handover.down_frac_of_idle * adapter.idle_n2_rpm(self, None) \
+            if adapter.idle_fixed else None
         if low_tables is None:
             self.low = SubIdleModel(self.low_params)
         else:           # the transfer-function model's sub-idle tables (plugin/tf/subidle_tables.py)
@@ -263,8 +267,9 @@ class FullRangeEngine:
         speed the full model is used at)."""
         if inp.cutoff:
             return True
-        n2 = self.ad.speeds(s.full)[1]
-        return n2 < self.data.handover.down_frac_of_idle * self.ad.idle_n2_rpm(self, inp)
+        n2_down = self._n2_down_rpm if self._n2_down_rpm is not None else \
+            self.data.handover.down_frac_of_idle * self.ad.idle_n2_rpm(self, inp)
+        return self.ad.n2(s.full) < n2_down
 
     def _to_low(self, s: FullRangeState, inp: EngineInputs) -> FullRangeState:
         """The low-speed regime's state from the running engine's: the same speeds, their rates,
@@ -516,6 +521,8 @@ class GexxAdapter:
                       state=s, out=o)
         return params, anchor
 
+    idle_fixed = False          # idle is a corrected speed: it moves with the inlet temperature
+
     @staticmethod
     def idle_n2_rpm(eng, inp: EngineInputs) -> float:
         p = eng.full.p
@@ -524,6 +531,10 @@ class GexxAdapter:
     @staticmethod
     def speeds(s):
         return s.n_rpm, s.n_rpm
+
+    @staticmethod
+    def n2(s):
+        return s.n_rpm
 
     @staticmethod
     def metal(s):
@@ -662,6 +673,8 @@ class TurbofanAdapter:
                       w36=w31)
         return params, anchor
 
+    idle_fixed = True           # the EEC's minimum physical N2
+
     @staticmethod
     def idle_n2_rpm(eng, inp: EngineInputs) -> float:
         p = eng.full.p
@@ -670,6 +683,10 @@ class TurbofanAdapter:
     @staticmethod
     def speeds(s):
         return s.n1_rpm, s.n2_rpm
+
+    @staticmethod
+    def n2(s):
+        return s.n2_rpm
 
     @staticmethod
     def metal(s):
@@ -754,6 +771,10 @@ class TFAdapter(TurbofanAdapter):
     def speeds(s):
         o = s.last_out
         return o.n1_rpm, o.n2_rpm
+
+    @staticmethod
+    def n2(s):
+        return s.last_out.n2_rpm
 
     @staticmethod
     def metal(s):

@@ -208,6 +208,8 @@ class TFEngine:
         self.p = params
         self.at = at                      # the aerothermo engine it was generated from
         self._w_key, self._w = None, None
+        self._segments = {}               # (node, point) -> (row, row difference), numpy
+        self._soak_dt, self._soak = None, ()
 
     lever_default = property(lambda self: self.p.lever_default)
 
@@ -260,10 +262,12 @@ class TFEngine:
         pairs, k1, wv = w
         nodes = self.p.nodes
         t = self.p.table_n2
-        if k1 is not None:                  # on a grid node
+        if k1 is not None:                  # on a grid node: its segment's start and slope
             i, f = _seg(nodes[k1].n2c, n2c)
-            a = t[k1, i]
-            b = (a + f * (t[k1, i + 1] - a)).tolist()
+            seg = self._segments.get((k1, i))
+            if seg is None:
+                seg = self._segments[(k1, i)] = (t[k1, i], t[k1, i + 1] - t[k1, i])
+            b = (seg[0] + f * seg[1]).tolist()
         else:
             rows, cs = [], []
             n = self.p.table_n2_points
@@ -415,7 +419,12 @@ class TFEngine:
         x1 = s.n1c + t1 * (_pwl(q, Q_KNOTS, b2, Q_N1DOT) + b2[I_N1DOT_TM] * (s.tmc - b2[I_TM])
                            + _pwl(d, D_KNOTS, b2, D_N1DOT))
         n1c = lag19(s.n1c, x1, s.x1, t1, dt_s)
-        tmc = lag19(s.tmc, b2[I_TM], s.xtm, p.soak_tau_s, dt_s)
+        if dt_s != self._soak_dt:            # the metal's lag: a fixed time constant
+            e = math.exp(-dt_s / p.soak_tau_s)
+            c = p.soak_tau_s / dt_s * (1.0 - e)
+            self._soak_dt, self._soak = dt_s, (e, 1.0 - c, c - e)
+        e, k1, k0 = self._soak
+        tmc = s.tmc * e + b2[I_TM] * k1 + s.xtm * k0     # lag19 with its coefficients kept
         n1dot = (n1c - s.n1c) * rth * p.n1_design_rpm / 100.0 / dt_s
         n2dot = (n2c - s.n2c) * rth * p.n2_design_rpm / 100.0 / dt_s
         b1n = self._on_n1(w, n1c)
