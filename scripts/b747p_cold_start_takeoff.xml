@@ -1,9 +1,10 @@
 <?xml version="1.0"?>
 <runscript name="B747P cold-start take-off">
   <description>Cold and dark on the runway (reset00), parking brake set: the four cf6-class
-    engines are started in sequence 3, 2, 1, 0 (starter and ignition, fuel at 22 % N2, starter
-    and ignition off once stabilised at idle), then take-off thrust, brakes off, rotation at
-    155 kt, gear up at 400 ft and an autopilot climb to 5,000 ft (climb thrust from 800 ft). The README's main job.</description>
+    engines are started in sequence 3, 2, 1, 0 (starter and ignition, fuel at 20 % N2, short of
+    maximum motoring at about 22 %; starter and ignition off once stabilised at idle), then
+    take-off thrust, brakes off, rotation at 155 kt, gear up at 400 ft and an autopilot climb to
+    5,000 ft (climb thrust from 800 ft). The README's main job.</description>
   <use aircraft="B747P" initialize="reset00"/>
   <run start="0.0" end="420.0" dt="0.008333333333333333">
     <event name="cold and dark, parking brake set">
@@ -28,8 +29,8 @@
       <set name="propulsion/engine[3]/starter-cmd" value="1"/>
       <set name="propulsion/engine[3]/ignition-cmd" value="1"/>
     </event>
-    <event name="engine 3: fuel on at 22 % N2">
-      <condition>propulsion/engine[3]/n2 ge 22</condition>
+    <event name="engine 3: fuel on at 20 % N2">
+      <condition>propulsion/engine[3]/n2 ge 20</condition>
       <set name="propulsion/engine[3]/cutoff-cmd" value="0"/>
     </event>
     <event name="engine 3: stabilised, starter and ignition off">
@@ -42,8 +43,8 @@
       <set name="propulsion/engine[2]/starter-cmd" value="1"/>
       <set name="propulsion/engine[2]/ignition-cmd" value="1"/>
     </event>
-    <event name="engine 2: fuel on at 22 % N2">
-      <condition>propulsion/engine[2]/n2 ge 22</condition>
+    <event name="engine 2: fuel on at 20 % N2">
+      <condition>propulsion/engine[2]/n2 ge 20</condition>
       <set name="propulsion/engine[2]/cutoff-cmd" value="0"/>
     </event>
     <event name="engine 2: stabilised, starter and ignition off">
@@ -56,8 +57,8 @@
       <set name="propulsion/engine[1]/starter-cmd" value="1"/>
       <set name="propulsion/engine[1]/ignition-cmd" value="1"/>
     </event>
-    <event name="engine 1: fuel on at 22 % N2">
-      <condition>propulsion/engine[1]/n2 ge 22</condition>
+    <event name="engine 1: fuel on at 20 % N2">
+      <condition>propulsion/engine[1]/n2 ge 20</condition>
       <set name="propulsion/engine[1]/cutoff-cmd" value="0"/>
     </event>
     <event name="engine 1: stabilised, starter and ignition off">
@@ -70,8 +71,8 @@
       <set name="propulsion/engine[0]/starter-cmd" value="1"/>
       <set name="propulsion/engine[0]/ignition-cmd" value="1"/>
     </event>
-    <event name="engine 0: fuel on at 22 % N2">
-      <condition>propulsion/engine[0]/n2 ge 22</condition>
+    <event name="engine 0: fuel on at 20 % N2">
+      <condition>propulsion/engine[0]/n2 ge 20</condition>
       <set name="propulsion/engine[0]/cutoff-cmd" value="0"/>
     </event>
     <event name="engine 0: stabilised, starter and ignition off">

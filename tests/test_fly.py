@@ -206,8 +206,10 @@ def test_engine_cut_at_v1_yaws_toward_the_dead_engine_until_rudder():
     assert abs(float(last["attitude/psi-deg"]) - 150.0) < 3.0
 
 
-def test_inflight_shutdown_windmill_and_relight():
-    rows = csv_rows(run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_inflight_relight.xml"),
+@pytest.mark.parametrize("model", ["aerothermo", "tf"])
+def test_inflight_shutdown_windmill_and_relight(model):
+    rows = csv_rows(run_cli("fly", "--no-rerun", "--model", model,
+                            str(ROOT / "scripts" / "b747p_inflight_relight.xml"),
                             "--csv", "-", "--quiet", "--every", "60").stdout)
     ph = [float(r["propulsion/engine[2]/phase"]) for r in rows]
     t = [float(r["time_s"]) for r in rows]
@@ -244,3 +246,21 @@ def test_an_engine_whose_tank_runs_dry_flames_out(tmp_path):
     dt = float(rows[1]["time_s"]) - float(rows[0]["time_s"])
     burnt = sum(float(r["propulsion/engine[0]/fuel-flow-rate-pps"]) for r in rows[1:i_out]) * dt
     assert burnt == pytest.approx(60.0, rel=0.03)          # out of fuel when the tank is empty
+
+
+def test_cold_start_take_off_with_tf_engines():
+    """The README's main job with --model tf: below idle the TF engines integrate torques on
+    their tables; all four start in sequence (run within 70 s of their starter), the aircraft
+    takes off and climbs."""
+    rows = csv_rows(run_cli("fly", "--no-rerun", "--model", "tf",
+                            str(ROOT / "scripts" / "b747p_cold_start_takeoff.xml"), "--csv", "-",
+                            "--quiet", "--every", "120").stdout)
+    t = [float(r["time_s"]) for r in rows]
+    t_starter = 2.0                  # engine 3's; each next one's when the previous one runs
+    for i in (3, 2, 1, 0):
+        ph = [float(r[f"propulsion/engine[{i}]/phase"]) for r in rows]
+        t_run = next(ti for ti, p in zip(t, ph) if p == 4.0)
+        assert t_run - t_starter < 70.0, (i, t_run)
+        assert float(rows[-1][f"propulsion/engine[{i}]/model"]) == 1.0
+        t_starter = t_run
+    assert float(rows[-1]["position/h-sl-ft"]) > 1000.0
