@@ -268,3 +268,27 @@ def test_comparison_plot_script(tmp_path):
     svg = out.read_text()
     assert svg.startswith("<svg") and svg.count("<polyline") == 12
     assert svg.count('stroke="#1f77b4"') == 6 and svg.count('stroke="#ff7f0e"') == 6
+
+
+@pytest.mark.parametrize("disa_degR", [-30.0, 30.0])
+def test_off_standard_days_by_similarity(models, disa_degR):
+    """Temperature is not a grid dimension: the baselines are corrected quantities (AIR4548B
+    4.5.1.1: against corrected fuel flow and Mach), so a cold or hot day enters through theta2.
+    At ISA -30 and +30 degR, idle to maximum at three flight conditions: N1, N2, EGT within 2 %,
+    net thrust within 2 % (as the steady test), fuel within 2.5 % (2.2 % at 35,000 ft M0.8 idle on
+    the cold day)."""
+    from plugin.atmosphere import flight_condition
+    from plugin.interfaces import EngineInputs
+    at, tf = models
+    for alt, mach in ((0.0, 0.5), (20000.0, 0.5), (35000.0, 0.8)):
+        for lever in (0.0, 0.5, 1.0):
+            fc = flight_condition(alt, mach, disa_degR, at.p.inlet_recovery)
+            inp = EngineInputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+            _, a = at.initial_state(inp)
+            _, b = tf.initial_state(inp)
+            assert b.n1_pct == pytest.approx(a.n1_pct, rel=0.02)
+            assert b.n2_pct == pytest.approx(a.n2_pct, rel=0.02)
+            assert b.t45_degR == pytest.approx(a.t45_degR, rel=0.02)
+            assert b.wf_pph == pytest.approx(a.wf_pph, rel=0.025)
+            assert abs(b.thrust_lbf - a.thrust_lbf) <= 0.02 * max(abs(a.thrust_lbf),
+                                                                  0.1 * RATED_LBF)
