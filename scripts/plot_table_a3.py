@@ -16,12 +16,13 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "scripts"))
 from a3_harness import printed_rows  # noqa: E402
+from svg_panels import H, W, panel  # noqa: E402
 
 PANELS = [("XNH", "n_rpm", "speed, rpm"), ("P3", "p3_psia", "P3, psia"),
           ("W2", "w2_lbm_s", "airflow W2, lb/s"), ("ZWFM", "wf_pph", "fuel flow, pph"),
           ("ZA8", "a8_in2", "nozzle area A8, in2"), ("ZVSV2", "vsv_deg", "VSV, deg")]
-W, H, PAD = 420, 230, 56
 
 
 def run_model() -> list[dict]:
@@ -30,37 +31,6 @@ def run_model() -> list[dict]:
            "--csv", "-"]
     out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=True).stdout
     return list(csv.DictReader(io.StringIO(out)))
-
-
-def panel(x0: float, y0: float, title: str, line: list[tuple[float, float]],
-          dots: list[tuple[float, float]]) -> str:
-    ys = [y for _, y in line] + [y for _, y in dots]
-    lo, hi = min(ys), max(ys)
-    span = (hi - lo) or 1.0
-    lo, hi = lo - 0.05 * span, hi + 0.05 * span
-
-    def px(t: float, y: float) -> tuple[float, float]:
-        return (x0 + PAD + (W - PAD - 10) * t / 20.0,
-                y0 + H - 30 - (H - 50) * (y - lo) / (hi - lo))
-
-    pts = " ".join(f"{a:.1f},{b:.1f}" for a, b in (px(t, y) for t, y in line))
-    parts = [f'<rect x="{x0 + PAD}" y="{y0 + 20}" width="{W - PAD - 10}" height="{H - 50}" '
-             'fill="none" stroke="#999"/>',
-             f'<text x="{x0 + PAD}" y="{y0 + 14}" font-size="13">{title}</text>',
-             f'<polyline points="{pts}" fill="none" stroke="#1f77b4" stroke-width="1.2"/>']
-    for t, y in dots:
-        a, b = px(t, y)
-        parts.append(f'<circle cx="{a:.1f}" cy="{b:.1f}" r="2.2" fill="#d62728"/>')
-    for frac in (0.0, 0.5, 1.0):
-        v = lo + frac * (hi - lo)
-        _, b = px(0.0, v)
-        parts.append(f'<text x="{x0 + PAD - 4}" y="{b + 4:.1f}" font-size="10" '
-                     f'text-anchor="end">{v:.6g}</text>')
-    for t in (0, 5, 10, 15, 20):
-        a, _ = px(t, lo)
-        parts.append(f'<text x="{a:.1f}" y="{y0 + H - 14}" font-size="10" '
-                     f'text-anchor="middle">{t} s</text>')
-    return "\n".join(parts)
 
 
 def main(argv: list[str]) -> int:
@@ -78,7 +48,8 @@ def main(argv: list[str]) -> int:
             line = [(float(r["time_s"]) - 2 * dt, float(r[col])) for r in hist[2:]]
         dots = [(float(r["TIME"]), float(r[a3])) for r in ref]
         body.append(panel((i % 2) * W, (i // 2) * H, f"{title}: model (line), Table A3 (dots)",
-                          [(t, y) for t, y in line if 0.0 <= t <= 20.0], dots))
+                          20.0, {"model": [(t, y) for t, y in line if 0.0 <= t <= 20.0]},
+                          {"model": "#1f77b4"}, dots))
     svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{2 * W}" height="{3 * H + 24}" '
            f'font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>\n'
            + "\n".join(body)

@@ -18,12 +18,13 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "scripts"))
 
 from plugin.atmosphere import flight_condition      # noqa: E402
 from plugin.engines import load_engine               # noqa: E402
 from plugin.interfaces import EngineInputs           # noqa: E402
+from svg_panels import H, W, panel                   # noqa: E402
 
-W, H, PAD = 420, 230, 60
 COLOURS = {"aerothermo": "#1f77b4", "tf": "#ff7f0e"}
 
 
@@ -55,36 +56,6 @@ def ground_start(m, dt: float = 0.05, until: float = 70.0):
     return rows
 
 
-def panel(x0: float, y0: float, title: str, unit: str, t_end: float, lines: dict) -> str:
-    ys = [y for line in lines.values() for _, y in line]
-    lo, hi = min(ys), max(ys)
-    span = (hi - lo) or 1.0
-    lo, hi = lo - 0.05 * span, hi + 0.05 * span
-
-    def px(t: float, y: float) -> tuple[float, float]:
-        return (x0 + PAD + (W - PAD - 10) * t / t_end,
-                y0 + H - 30 - (H - 50) * (y - lo) / (hi - lo))
-
-    parts = [f'<rect x="{x0 + PAD}" y="{y0 + 20}" width="{W - PAD - 10}" height="{H - 50}" '
-             'fill="none" stroke="#999"/>',
-             f'<text x="{x0 + PAD}" y="{y0 + 14}" font-size="13">{title}</text>']
-    for name, line in lines.items():
-        pts = " ".join(f"{a:.1f},{b:.1f}" for a, b in (px(t, y) for t, y in line))
-        parts.append(f'<polyline points="{pts}" fill="none" stroke="{COLOURS[name]}" '
-                     'stroke-width="1.3"/>')
-    for frac in (0.0, 0.5, 1.0):
-        v = lo + frac * (hi - lo)
-        _, b = px(0.0, v)
-        parts.append(f'<text x="{x0 + PAD - 4}" y="{b + 4:.1f}" font-size="10" '
-                     f'text-anchor="end">{v:.4g} {unit}</text>')
-    for k in range(5):
-        t = t_end * k / 4
-        a, _ = px(t, lo)
-        parts.append(f'<text x="{a:.1f}" y="{y0 + H - 14}" font-size="10" '
-                     f'text-anchor="middle">{t:g} s</text>')
-    return "\n".join(parts)
-
-
 def main(argv: list[str]) -> int:
     out = Path(argv[0]) if argv else ROOT / "logs" / "tf_vs_aerothermo.svg"
     runs = {}
@@ -105,7 +76,7 @@ def main(argv: list[str]) -> int:
             conv = (lambda v: v / 1.8 - 273.15) if unit == "degC" else (lambda v: v)
             lines[model] = [(t, conv(getattr(o, field))) for t, o in rows]
         t_end = runs["aerothermo"][run][-1][0]
-        body.append(panel((i % 2) * W, (i // 2) * H, title, unit, t_end, lines))
+        body.append(panel((i % 2) * W, (i // 2) * H, title, t_end, lines, COLOURS, unit=unit))
     svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{2 * W}" height="{3 * H + 24}" '
            f'font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>\n'
            + "\n".join(body)

@@ -30,6 +30,19 @@ def condition(at, alt, mach, lever=0.0):
     return EngineInputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
 
 
+def steady_pair_agrees(at, tf, inp, speeds=0.02, egt=0.02, fuel=0.02, thrust=0.02):
+    """Both models' steady states at inp: N1, N2, EGT, fuel flow within their relative
+    tolerances, net thrust within `thrust` of the larger of itself and a tenth of rated (at part
+    power in flight net thrust is a small difference of gross thrust and ram drag)."""
+    _, a = at.initial_state(inp)
+    _, b = tf.initial_state(inp)
+    assert b.n1_pct == pytest.approx(a.n1_pct, rel=speeds), (inp, "N1")
+    assert b.n2_pct == pytest.approx(a.n2_pct, rel=speeds), (inp, "N2")
+    assert b.t45_degR == pytest.approx(a.t45_degR, rel=egt), (inp, "EGT")
+    assert b.wf_pph == pytest.approx(a.wf_pph, rel=fuel), (inp, "fuel")
+    assert abs(b.thrust_lbf - a.thrust_lbf) <= thrust * max(abs(a.thrust_lbf), 0.1 * RATED_LBF)
+
+
 def test_committed_data_is_what_the_generator_makes(models):
     """One grid node regenerated from the aerothermo model equals the committed tf.toml's."""
     from plugin.tf.generate import ALT_FT, FIELDS, MACH, _node
@@ -61,14 +74,7 @@ def test_steady_state_against_the_aerothermo_engine(models, alt, mach):
     flight net thrust is a small difference of gross thrust and ram drag)."""
     at, tf = models
     for lever in (0.0, 0.5, 1.0):
-        inp = condition(at, alt, mach, lever)
-        _, a = at.initial_state(inp)
-        _, b = tf.initial_state(inp)
-        assert b.n1_pct == pytest.approx(a.n1_pct, rel=0.02)
-        assert b.n2_pct == pytest.approx(a.n2_pct, rel=0.02)
-        assert b.t45_degR == pytest.approx(a.t45_degR, rel=0.02)
-        assert b.wf_pph == pytest.approx(a.wf_pph, rel=0.02)
-        assert abs(b.thrust_lbf - a.thrust_lbf) <= 0.02 * max(abs(a.thrust_lbf), 0.1 * RATED_LBF)
+        steady_pair_agrees(at, tf, condition(at, alt, mach, lever))
 
 
 @pytest.mark.parametrize("bleed,offtake", [(0.03, 0.0), (0.0, 150.0), (0.05, 200.0)])
@@ -82,14 +88,7 @@ def test_bleed_and_offtake_offsets(models, bleed, offtake):
         for lever in (0.0, 0.5, 1.0):
             inp, _ = at.clamp_inputs(replace(condition(at, alt, mach, lever), bleed_frac=bleed,
                                              offtake_hp=offtake))
-            _, a = at.initial_state(inp)
-            _, b = tf.initial_state(inp)
-            assert b.n1_pct == pytest.approx(a.n1_pct, rel=0.01)
-            assert b.n2_pct == pytest.approx(a.n2_pct, rel=0.01)
-            assert b.t45_degR == pytest.approx(a.t45_degR, rel=0.015)
-            assert b.wf_pph == pytest.approx(a.wf_pph, rel=0.04)
-            assert abs(b.thrust_lbf - a.thrust_lbf) <= 0.02 * max(abs(a.thrust_lbf),
-                                                                  0.1 * RATED_LBF)
+            steady_pair_agrees(at, tf, inp, speeds=0.01, egt=0.015, fuel=0.04)
 
 
 def slam(model, inp, dt, until=40.0):
@@ -284,11 +283,4 @@ def test_off_standard_days_by_similarity(models, disa_degR):
         for lever in (0.0, 0.5, 1.0):
             fc = flight_condition(alt, mach, disa_degR, at.p.inlet_recovery)
             inp = EngineInputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
-            _, a = at.initial_state(inp)
-            _, b = tf.initial_state(inp)
-            assert b.n1_pct == pytest.approx(a.n1_pct, rel=0.02)
-            assert b.n2_pct == pytest.approx(a.n2_pct, rel=0.02)
-            assert b.t45_degR == pytest.approx(a.t45_degR, rel=0.02)
-            assert b.wf_pph == pytest.approx(a.wf_pph, rel=0.025)
-            assert abs(b.thrust_lbf - a.thrust_lbf) <= 0.02 * max(abs(a.thrust_lbf),
-                                                                  0.1 * RATED_LBF)
+            steady_pair_agrees(at, tf, inp, fuel=0.025)

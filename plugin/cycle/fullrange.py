@@ -352,10 +352,10 @@ class FullRangeEngine:
         """This engine's low-speed unknowns for a low-speed state that may come from the other
         model of the same engine (a switch below idle): kept when they are this model's kind,
         else the table model's start or the gas path's similarity guess."""
-        if hasattr(self.low, "x_start"):
-            return (self.low.x_start()[0], s.qpc_btu_s) if len(s.x) != 2 else s.x
         if len(s.x) == self.low.n_x:
             return s.x
+        if hasattr(self.low, "x_start"):             # the tables: efficiency, heat-soak flux
+            return (self.low.x_start()[0], s.qpc_btu_s)
         return self._fresh_guesses(s._replace(x=self._x_rest(inp)), inp, s.n1_rpm, s.n2_rpm)[1]
 
     def _fresh_guesses(self, s: FullRangeState, inp: EngineInputs, n1: float, n2: float):

@@ -215,36 +215,48 @@ def _interp_linear(x, xs, ys):
 def fan_offset_table(at, s, o, inp, th: float, de: float) -> dict:
     """With N2 and the fuel held and the fan at N1_OFFSETS off its steady speed: both spools'
     corrected rates (%/s), the changes of EGT and P3 and the gross thrust (corrected; made relative
-    to the steady curve by the caller). Where the cycle does not balance that far off, each value
-    continues the line through the nearer offsets."""
-    rth = math.sqrt(th)
+    to the steady curve by the caller)."""
     ram_v = inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
+    fg0 = (o.thrust_lbf + o.w2_lbm_s * ram_v) / de
+    rows = _held_responses(at, o, inp, th, de,
+                           [s._replace(n1_rpm=s.n1_rpm * (1.0 + d)) for d in N1_OFFSETS],
+                           N1_OFFSETS, (0.0, (0.0, 0.0, fg0, 0.0, 0.0)),
+                           lambda r: (r.thrust_lbf + r.w2_lbm_s * ram_v) / de)
+    return _named(rows, ("n2dot", "n1dot", "fgh", "degt", "dp3"), "d")
+
+
+def _held_responses(at, o, inp, th: float, de: float, states, knots, steady, thrust):
+    """For each held state (one per knot): N2's and N1's corrected rates (%/s), thrust(r), and the
+    changes of EGT and P3 (corrected) from the steady outputs o. Where the cycle cannot be
+    balanced that far off its steady state (off its maps), each value continues the line through
+    the two nearest good knots, the steady point (knot, values) among them."""
+    rth = math.sqrt(th)
     rows = []
-    for d in N1_OFFSETS:
+    for st in states:
         try:
             with np.errstate(all="ignore"):
-                r = held(at, s._replace(n1_rpm=s.n1_rpm * (1.0 + d)), inp)
+                r = held(at, st, inp)
             v = (100.0 * r.n2dot_rpm_s / at.p.n2_design_rpm / rth,
                  100.0 * r.n1dot_rpm_s / at.p.n1_design_rpm / rth,
-                 (r.thrust_lbf + r.w2_lbm_s * ram_v) / de, (r.t45_degR - o.t45_degR) / th,
-                 (r.p3_psia - o.p3_psia) / de)
+                 thrust(r), (r.t45_degR - o.t45_degR) / th, (r.p3_psia - o.p3_psia) / de)
             v = tuple(float(x) for x in v)
             if not all(math.isfinite(x) for x in v):
                 raise ValueError
         except (RuntimeError, ValueError, TypeError, ZeroDivisionError, OverflowError):
             v = None
         rows.append(v)
-    fg0 = (o.thrust_lbf + o.w2_lbm_s * ram_v) / de
-    pts = [(0.0, (0.0, 0.0, fg0, 0.0, 0.0))] + [(d, v) for d, v in zip(N1_OFFSETS, rows) if v]
-    for k, (d, v) in enumerate(zip(N1_OFFSETS, rows)):
+    pts = sorted([steady] + [(x, v) for x, v in zip(knots, rows) if v])
+    for k, (x, v) in enumerate(zip(knots, rows)):
         if v is None:
-            (da, va), (db, vb) = sorted(pts, key=lambda p: abs(p[0] - d))[:2]
-            rows[k] = tuple(a + (d - da) * (b - a) / (db - da) for a, b in zip(va, vb))
-    out = {}
-    for j, name in enumerate(("n2dot", "n1dot", "fgh", "degt", "dp3")):
-        for i in range(len(N1_OFFSETS)):
-            out[f"{name}_d{i}"] = rows[i][j]
-    return out
+            (xa, va), (xb, vb) = sorted(pts, key=lambda p: abs(p[0] - x))[:2]
+            rows[k] = tuple(a + (x - xa) * (b - a) / (xb - xa) for a, b in zip(va, vb))
+    return rows
+
+
+def _named(rows, names, tag: str) -> dict:
+    """{name_tagi: value} from rows of values in names' order, one row per knot i."""
+    return {f"{name}_{tag}{i}": row[j] for j, name in enumerate(names)
+            for i, row in enumerate(rows)}
 
 
 def held(at, s, inp):
@@ -277,36 +289,13 @@ def subsystem_offsets(at, s, o, inp_sub, th, de, tau_n1, table, sub) -> dict:
 
 def fuel_table(at, s, o, inp, th: float, de: float) -> dict:
     """With both speeds held and the fuel at FUEL_RATIOS times the steady fuel: N2's and N1's
-    corrected rates (%/s) and the changes of gross thrust, EGT and P3 (corrected) from the steady values.
-    Where the cycle cannot be balanced that far off its steady state (off its maps), each value
-    continues the line through the nearer ratios."""
-    n2d = at.p.n2_design_rpm
-    rows = []
-    for q in FUEL_RATIOS:
-        try:
-            with np.errstate(all="ignore"):
-                r = held(at, s._replace(wf_pph=s.wf_pph * q), inp)
-            v = (100.0 * r.n2dot_rpm_s / n2d / math.sqrt(th),
-                 100.0 * r.n1dot_rpm_s / at.p.n1_design_rpm / math.sqrt(th),
-                 (r.thrust_lbf - o.thrust_lbf) / de, (r.t45_degR - o.t45_degR) / th,
-                 (r.p3_psia - o.p3_psia) / de)
-            v = tuple(float(x) for x in v)
-            if not all(math.isfinite(x) for x in v):
-                raise ValueError
-        except (RuntimeError, ValueError, TypeError, ZeroDivisionError, OverflowError):
-            v = None
-        rows.append(v)
-    pts = [(1.0, (0.0,) * 5)] + [(q, v) for q, v in zip(FUEL_RATIOS, rows) if v]
-    pts.sort()
-    for k, (q, v) in enumerate(zip(FUEL_RATIOS, rows)):
-        if v is None:                     # linear through the two nearest good points
-            (qa, va), (qb, vb) = sorted(pts, key=lambda p: abs(p[0] - q))[:2]
-            rows[k] = tuple(a + (q - qa) * (b - a) / (qb - qa) for a, b in zip(va, vb))
-    out = {}
-    for j, name in enumerate(("n2dot", "n1dot", "dfg", "degt", "dp3")):
-        for i in range(len(FUEL_RATIOS)):
-            out[f"{name}_q{i}"] = rows[i][j]
-    return out
+    corrected rates (%/s) and the changes of net thrust, EGT and P3 (corrected) from the steady
+    values (_held_responses)."""
+    rows = _held_responses(at, o, inp, th, de, [s._replace(wf_pph=s.wf_pph * q)
+                                                for q in FUEL_RATIOS],
+                           FUEL_RATIOS, (1.0, (0.0,) * 5),
+                           lambda r: (r.thrust_lbf - o.thrust_lbf) / de)
+    return _named(rows, ("n2dot", "n1dot", "dfg", "degt", "dp3"), "q")
 
 
 def write_toml(path: Path, nodes: list[dict], provenance: dict, alts=ALT_FT,

@@ -127,6 +127,8 @@ class TFParams:
     table_n2_points: int
     table_n1_flat: object   # the ON_N1 values as [node x point, value]
     table_n1_points: int
+    knots_n2: tuple         # per node, its corrected-N2 points (the nodes' n2c, n1c)
+    knots_n1: tuple
     rows_n1: tuple          # and the ON_N1 values
     control: object         # the aerothermo engine's EEC
     n1_design_rpm: float
@@ -224,9 +226,9 @@ class TFEngine:
 
     # ------------------------------------------------------------- flight condition
     def _weights(self, inp: EngineInputs):
-        """The four grid nodes around this flight condition and their bilinear weights:
-        ((node, weight) x 4, the node that carries all the weight or None, None). The last
-        flight condition's are kept."""
+        """The grid nodes around this flight condition with a nonzero bilinear weight:
+        ((node, weight), ...), and the node that carries all the weight or None. The last flight
+        condition's are kept."""
         key = (inp.p2_psia, inp.t2_degR, inp.pamb_psia)
         if key == self._w_key:
             return self._w
@@ -250,7 +252,7 @@ class TFEngine:
         pairs = ((k, (1 - fa) * (1 - fm)), (k + 1, (1 - fa) * fm), (k + nm, fa * (1 - fm)),
                  (k + nm + 1, fa * fm))
         ones = [k for k, wt in pairs if wt == 1.0]     # on a grid node: its schedules alone
-        return tuple(q for q in pairs if q[1] != 0.0), (ones[0] if ones else None), None
+        return tuple(q for q in pairs if q[1] != 0.0), (ones[0] if ones else None)
 
     def _on_n2(self, w, n2c, kb: float = 0.0, ko: float = 0.0):
         """Everything scheduled on corrected N2 (ON_N2 order): time constants, steady N1, fuel,
@@ -259,23 +261,17 @@ class TFEngine:
         With customer bleed (kb of BLEED_REF_FRAC) or offtake (ko of OFFTAKE_REF_HP), the steady
         N1, fuel, EGT and P3 carry their offsets (AIR4548B 4.5.1.3) and I_FG_OFF the gross
         thrust's."""
-        pairs, k1, wv = w
-        nodes = self.p.nodes
+        pairs, k1 = w
         t = self.p.table_n2
         if k1 is not None:                  # on a grid node: its segment's start and slope
-            i, f = _seg(nodes[k1].n2c, n2c)
+            i, f = _seg(self.p.knots_n2[k1], n2c)
             seg = self._segments.get((k1, i))
             if seg is None:
                 seg = self._segments[(k1, i)] = (t[k1, i], t[k1, i + 1] - t[k1, i])
             b = (seg[0] + f * seg[1]).tolist()
         else:
-            rows, cs = [], []
-            n = self.p.table_n2_points
-            for k, wt in pairs:
-                i, f = _seg(nodes[k].n2c, n2c)
-                rows += (k * n + i, k * n + i + 1)
-                cs += (wt * (1.0 - f), wt * f)
-            b = (np.array(cs) @ self.p.table_n2_flat[rows]).tolist()
+            b = self._blended(pairs, self.p.knots_n2, n2c, self.p.table_n2_flat,
+                              self.p.table_n2_points)
         if kb or ko:
             b[I_N1C] += kb * b[I_B_N1C] + ko * b[I_O_N1C]
             b[I_WFC] += kb * b[I_B_WFC] + ko * b[I_O_WFC]
@@ -287,19 +283,24 @@ class TFEngine:
     def _on_n1(self, w, n1c):
         """Scheduled on corrected N1 (ON_N1 order): gross thrusts, airflow, its core share, the
         fan's time constant: on a grid node from its rows, else blended as _on_n2 does."""
-        pairs, k1, _ = w
-        nodes = self.p.nodes
+        pairs, k1 = w
         if k1 is not None:
-            i, f = _seg(nodes[k1].n1c, n1c)
+            i, f = _seg(self.p.knots_n1[k1], n1c)
             r0, r1 = self.p.rows_n1[k1][i], self.p.rows_n1[k1][i + 1]
             return [a + f * (b - a) for a, b in zip(r0, r1)]
+        return self._blended(pairs, self.p.knots_n1, n1c, self.p.table_n1_flat,
+                             self.p.table_n1_points)
+
+    @staticmethod
+    def _blended(pairs, knots, x, flat, n_points):
+        """Each weighted node's row pair around x on its own knots, interpolated and summed in
+        one numpy product (flat: [node x point, value], n_points per node)."""
         rows, cs = [], []
-        n = self.p.table_n1_points
         for k, wt in pairs:
-            i, f = _seg(nodes[k].n1c, n1c)
-            rows += (k * n + i, k * n + i + 1)
+            i, f = _seg(knots[k], x)
+            rows += (k * n_points + i, k * n_points + i + 1)
             cs += (wt * (1.0 - f), wt * f)
-        return (np.array(cs) @ self.p.table_n1_flat[rows]).tolist()
+        return (np.array(cs) @ flat[rows]).tolist()
 
     def _n2_at_fuel(self, w, wfc):
         n2 = 0.0
@@ -542,7 +543,8 @@ def _engine(at, provenance, alts, machs, nodes) -> TFEngine:
         nodes=tuple(nodes),
         table_n2=table, table_n2_flat=table.reshape(-1, len(ON_N2)),
         table_n2_points=table.shape[1], table_n1_flat=table1.reshape(-1, len(ON_N1)),
-        table_n1_points=table1.shape[1],
+        table_n1_points=table1.shape[1], knots_n2=tuple(c.n2c for c in nodes),
+        knots_n1=tuple(c.n1c for c in nodes),
         rows_n1=tuple(tuple(zip(*(getattr(c, f) for f in ON_N1))) for c in nodes),
         control=ap.control, n1_design_rpm=ap.n1_design_rpm, n2_design_rpm=ap.n2_design_rpm,
         lever_default=ap.lever_default, input_ranges=ap.input_ranges,

@@ -227,7 +227,13 @@ class SubIdleTableModel:
         self.n1d, self.n2d = n1_design_rpm, n2_design_rpm
         self.axes = tuple(list(a) for a in tables.axes)
         self.values = tables.values
-        self.filled = tables.filled
+        # per table cell (its lower corner), whether any of its 16 corners was filled
+        f = tables.filled
+        near = np.zeros(tuple(n - 1 for n in f.shape), dtype=bool)
+        for c in np.ndindex(2, 2, 2, 2):
+            near |= f[c[0]:f.shape[0] - 1 + c[0], c[1]:f.shape[1] - 1 + c[1],
+                      c[2]:f.shape[2] - 1 + c[2], c[3]:f.shape[3] - 1 + c[3]]
+        self.cell_filled = near.tolist()
         self.n_x = 2
 
     _friction = SubIdleModel._friction
@@ -249,8 +255,7 @@ class SubIdleTableModel:
         v = v[0] + fj * (v[1] - v[0])
         v = v[0] + fk * (v[1] - v[0])
         v = v[0] + fm * (v[1] - v[0])
-        off = c1 or (c2 and n2c > REST_PCT) or c3 \
-            or bool(self.filled[i:i + 2, j:j + 2, k:k + 2, m:m + 2].any())
+        off = c1 or (c2 and n2c > REST_PCT) or c3 or self.cell_filled[i][j][k][m]
         return v, off
 
     def solve(self, x0, n1, n2, wf_lbm_s, lit, tm, inp: EngineInputs, offtake_btu_s,
