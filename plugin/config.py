@@ -104,9 +104,12 @@ def open_section(path: Path) -> Section:
 
 def open_named(folder: Path, files: Section, key: str) -> Section:
     """The data file that key of a [files] table names, relative to the engine folder."""
-    path = folder / files.take_str(key)
+    name = files.take_str(key)
+    path = folder / name
     if not path.is_file():
-        raise files.fail(key, f"file {path} not found")
+        where = (f" (paths in [files] are relative to the engine folder: {name} needs "
+                 f"{path.resolve().parent} beside it)" if ".." in Path(name).parts else "")
+        raise files.fail(key, f"file {path.resolve()} not found{where}")
     return open_section(path)
 
 

@@ -1,7 +1,8 @@
 """Engine folders: resolve a name or path under engines/, load its data, build its model.
 
 An engine folder holds ``engine.toml``. Its ``kind`` selects the model; ``kind = "scaled"`` declares
-a flow-scaled copy of another engine folder (see engines/README.md).
+a flow-scaled copy of another engine folder (see engines/README.md). The loader sits above the
+models: it may import cycle/ and tf/, they never import it.
 """
 
 from __future__ import annotations
@@ -9,9 +10,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from .config import ConfigError, Section, open_section
+from .paths import engines_dir
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
-ENGINES_DIR = REPO_ROOT / "engines"
 MODEL_KINDS = ("gexx-turbojet", "turbofan", "scaled")
 MODELS = ("aerothermo", "tf")
 
@@ -19,12 +19,13 @@ MODELS = ("aerothermo", "tf")
 def resolve_engine_dir(name_or_path: str | Path) -> Path:
     """An engine folder: a name under engines/ or a path to a folder holding engine.toml."""
     p = Path(name_or_path)
-    for cand in (p, ENGINES_DIR / str(name_or_path)):
+    root = engines_dir()
+    for cand in (p, root / str(name_or_path)):
         if (cand / "engine.toml").is_file():
             return cand.resolve()
-    names = sorted(d.name for d in ENGINES_DIR.iterdir() if (d / "engine.toml").is_file()) \
-        if ENGINES_DIR.is_dir() else []
-    raise ConfigError(f"engine '{name_or_path}': no engine.toml there or under {ENGINES_DIR} "
+    names = sorted(d.name for d in root.iterdir() if (d / "engine.toml").is_file()) \
+        if root.is_dir() else []
+    raise ConfigError(f"engine '{name_or_path}': no engine.toml there or under {root} "
                       f"(available: {', '.join(names) or 'none'})")
 
 
@@ -48,20 +49,19 @@ def load_engine(name_or_path: str | Path, _seen: tuple[Path, ...] = (), model: s
 
 
 def _load_tf(name_or_path):
-    from .cycle.fullrange import FullRangeEngine, TFAdapter
     from .tf.model import load_tf
     folder = resolve_engine_dir(name_or_path)
     base = load_engine(folder)
-    at = getattr(base, "full", base)
+    at = base.running_model
     if at.kind != "turbofan":
         raise ConfigError(f"engine '{name_or_path}': transfer-function models exist for turbofan "
                           f"engines only ({at.p.name} is a {at.kind})")
     tf = load_tf(folder, at)
-    if isinstance(base, FullRangeEngine):
-        from .tf.generate import data_hash
+    if base.capabilities.low_speed:
+        from .tf.fullrange import full_range
+        from .tf.schema import data_hash
         from .tf.subidle_tables import load_tables
-        tables = load_tables(folder / "tf_subidle.toml", data_hash(folder))
-        return FullRangeEngine(tf, base.data, TFAdapter, tables)
+        return full_range(tf, base, load_tables(folder / "tf_subidle.toml", data_hash(folder)))
     return tf
 
 
@@ -93,9 +93,9 @@ def _load_scaled(folder: Path, top: Section, seen: tuple[Path, ...]):
     f = top.take_float("rated_thrust_lbf", 1.0, 1e6) if has_f else None
     mass_exp = top.take_float("mass_exponent", 0.0, 3.0) if top.has("mass_exponent") else 1.5
     top.finish()
-    from .cycle.fullrange import FullRangeEngine
-    if isinstance(base, FullRangeEngine):       # scale the running engine, re-anchor its low speeds
-        full = scale_engine(base.full, name=name, flow_factor=k, rated_thrust_lbf=f,
+    if base.capabilities.low_speed:     # scale the running engine, re-anchor its low speeds
+        from .cycle.fullrange import FullRangeEngine
+        full = scale_engine(base.running_model, name=name, flow_factor=k, rated_thrust_lbf=f,
                             mass_exponent=mass_exp, base_name=str(base_ref))
         return FullRangeEngine(full, base.data, base.ad)
     return scale_engine(base, name=name, flow_factor=k, rated_thrust_lbf=f,

@@ -1,34 +1,208 @@
-"""Value types exchanged between the engine models and their hosts."""
+"""The engine contract: value types exchanged between engine models and their hosts, the phase
+codes, and the protocol every engine model satisfies.
+
+Inputs are split into what they are: the flight condition at the engine, the crew's commands, the
+loads taken from the engine, what the aircraft supplies to it (fuel, start air), the health of its
+components and what its control's sensors read. `Health` and `Sensed` are neutral by default: a
+new engine with true sensors. Every model returns its own detail record from `step`; `outputs()`
+turns it into the one common record the hosts use (bridge, recording, CSV, summaries).
+"""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple, Protocol, runtime_checkable
+
+# ------------------------------------------------------------------------------ phase codes
+# code = position; also the JSBSim property propulsion/engine[i]/phase (docs/ICD.md)
+PHASES = ("off", "crank", "lightoff", "start", "run", "windmill", "rundown")
+PHASE_CODES = {name: i for i, name in enumerate(PHASES)}
 
 
-@dataclass(frozen=True, slots=True)
-class EngineInputs:
-    """Everything an engine model needs from outside for one step.
+# ------------------------------------------------------------------------------ the aircraft's side
+class Ambient(NamedTuple):
+    """The free stream at the aircraft: static pressure and temperature, Mach, true airspeed."""
+    pamb_psia: float
+    tamb_degR: float
+    mach: float
+    v_ft_s: float
 
-    lever: engine-native power lever (gexx: PLA, a corrected-speed demand in %, 70..100).
-    p2_psia, t2_degR: engine-face total pressure and temperature; pamb_psia: nozzle back pressure.
-    v0_ft_s: flight speed (ram drag). bleed_frac: customer bleed as a fraction of compressor flow.
-    offtake_hp: shaft power taken from the (HP) spool for accessories (generators, pumps).
-    starter, ignition: switches (starter: open the start valve; it closes by itself at cut-out).
-    cutoff: fuel lever at cutoff (no fuel). start_air_psia: start-air duct pressure (APU, ground
-    cart or cross-bleed); None: the start system's normal supply.
-    """
 
-    lever: float
+class Controls(NamedTuple):
+    """The crew's controls of one engine as the cockpit gives them (throttle 0..1)."""
+    throttle_norm: float
+    cutoff: bool = False
+    starter: bool = False
+    ignition: bool = False
+
+
+# ------------------------------------------------------------------------------ inputs
+class FlightCondition(NamedTuple):
+    """At the engine: engine-face total pressure and temperature (after the inlet), the ambient
+    static pressure the nozzles exhaust into, flight speed (ram drag) and Mach number."""
     p2_psia: float
     t2_degR: float
     pamb_psia: float
     v0_ft_s: float = 0.0
-    bleed_frac: float = 0.0
-    offtake_hp: float = 0.0
+    mach: float = 0.0
+
+
+class EngineCommand(NamedTuple):
+    """The crew's controls for one engine. lever: the engine-native power lever (gexx: PLA, a
+    corrected-speed demand in %, 70..100; turbofans: 0..1). starter: open the start valve (it
+    closes by itself at cut-out). cutoff: fuel lever at cutoff."""
+    lever: float
     starter: bool = False
     ignition: bool = False
     cutoff: bool = False
+
+
+class Loads(NamedTuple):
+    """What the aircraft takes from the engine: customer bleed as a fraction of compressor flow,
+    shaft power from the (HP) spool for accessories (generators, pumps)."""
+    bleed_frac: float = 0.0
+    offtake_hp: float = 0.0
+
+
+class Supply(NamedTuple):
+    """What the aircraft supplies to the engine: fuel at its inlet (False: the feed tank is dry,
+    nothing reaches the engine whatever the fuel lever says), start-air duct pressure (APU,
+    ground cart or cross-bleed; None: the start system's normal supply)."""
+    fuel: bool = True
     start_air_psia: float | None = None
+
+
+class Health(NamedTuple):
+    """Component health scalars, 1.0 = new. *_eff multiplies the component's map efficiency,
+    *_flow its corrected-flow capacity (turbines: their flow function). A single-spool turbojet
+    (GEXX) reads hpc_* for its compressor and hpt_* for its turbine. Nozzle scalars multiply the
+    nozzle throat areas; burner_eff the combustion efficiency."""
+    fan_eff: float = 1.0
+    fan_flow: float = 1.0
+    booster_eff: float = 1.0
+    booster_flow: float = 1.0
+    hpc_eff: float = 1.0
+    hpc_flow: float = 1.0
+    hpt_eff: float = 1.0
+    hpt_flow: float = 1.0
+    lpt_eff: float = 1.0
+    lpt_flow: float = 1.0
+    burner_eff: float = 1.0
+    core_nozzle_area: float = 1.0
+    bypass_nozzle_area: float = 1.0
+
+
+class Sensed(NamedTuple):
+    """What the engine control's sensors read. None: the control reads the true value (the
+    default); a number: the control reads that instead (a failed or biased sensor)."""
+    n1_pct: float | None = None
+    n2_pct: float | None = None
+    p3_psia: float | None = None
+    t2_degR: float | None = None
+    egt_degR: float | None = None
+
+
+NEW = Health()
+TRUE_SENSORS = Sensed()
+
+
+class EngineInputs(NamedTuple):
+    """Everything an engine model needs from outside for one step."""
+    flight: FlightCondition
+    command: EngineCommand
+    loads: Loads = Loads()
+    supply: Supply = Supply()
+    health: Health = NEW
+    sensed: Sensed = TRUE_SENSORS
+
+    @property
+    def fuel_on(self) -> bool:
+        """Fuel reaches the burner's manifold: the fuel lever is open and the tank gives fuel."""
+        return not self.command.cutoff and self.supply.fuel
+
+
+def engine_inputs(lever: float, p2_psia: float, t2_degR: float, pamb_psia: float,
+                  v0_ft_s: float = 0.0, mach: float = 0.0, *, bleed_frac: float = 0.0,
+                  offtake_hp: float = 0.0, starter: bool = False, ignition: bool = False,
+                  cutoff: bool = False, start_air_psia: float | None = None,
+                  fuel: bool = True, health: Health = NEW,
+                  sensed: Sensed = TRUE_SENSORS) -> EngineInputs:
+    """EngineInputs from flat keywords (tests, the engine command line, generators)."""
+    return EngineInputs(FlightCondition(p2_psia, t2_degR, pamb_psia, v0_ft_s, mach),
+                        EngineCommand(lever, starter, ignition, cutoff),
+                        Loads(bleed_frac, offtake_hp), Supply(fuel, start_air_psia), health, sensed)
+
+
+def with_lever(inp: EngineInputs, lever: float) -> EngineInputs:
+    return inp._replace(command=inp.command._replace(lever=lever))
+
+
+def with_command(inp: EngineInputs, **kw) -> EngineInputs:
+    return inp._replace(command=inp.command._replace(**kw))
+
+
+def with_loads(inp: EngineInputs, **kw) -> EngineInputs:
+    return inp._replace(loads=inp.loads._replace(**kw))
+
+
+# ------------------------------------------------------------------------------ outputs
+class EngineOutputs(NamedTuple):
+    """The common outputs of every engine model, whatever its type; `detail` is the model's own
+    record (stations, powers, balance residuals). A new common field is added here and in
+    outputs() below, and nowhere else: every model's detail record names it."""
+    n1_pct: float
+    n2_pct: float
+    thrust_lbf: float
+    fuel_flow_pph: float
+    egt_degR: float
+    p3_psia: float
+    phase: str
+    phase_code: int
+    lit: bool
+    starter_engaged: bool
+    off_map: bool
+    detail: object
+
+    @property
+    def running(self) -> bool:
+        return self.phase == "run"
+
+
+def outputs(d) -> EngineOutputs:
+    """The common record of a model's detail outputs."""
+    return EngineOutputs(d.n1_pct, d.n2_pct, d.thrust_lbf, d.fuel_flow_pph, d.egt_degR,
+                         d.p3_psia, d.phase, PHASE_CODES[d.phase], d.lit, d.starter_engaged,
+                         d.off_map, d)
+
+
+# ------------------------------------------------------------------------------ the contract
+class Capabilities(NamedTuple):
+    """What an engine model can do, declared instead of probed."""
+    low_speed: bool = False     # start from rest, windmill, rundown, relight (lowspeed.toml)
+    time0: bool = False         # the seed's own one-pass TIME0 balance (GEXX)
+    offtake: bool = False       # takes HP-shaft power offtake
+    balance_stats: bool = False  # detail outputs carry passes and residual_max (bench)
+    model_switch: bool = False  # can hand its state to the other model type of its engine
+
+
+@runtime_checkable
+class EngineModel(Protocol):
+    """An engine model: immutable parameters, explicit state, a pure step."""
+    kind: str                       # "gexx-turbojet" or "turbofan"
+    spools: int
+    capabilities: Capabilities
+    extra_columns: tuple            # detail fields the engine command line writes
+    lever_range: tuple
+    lever_default: float
+
+    def lever_from_throttle(self, throttle_norm: float) -> float: ...
+
+    def throttle_from_lever(self, lever: float) -> float: ...
+
+    def clamp_inputs(self, inp: EngineInputs) -> tuple[EngineInputs, list[str]]: ...
+
+    def initial_state(self, inp: EngineInputs, *, running: bool = True): ...
+
+    def step(self, state, inp: EngineInputs, dt_s: float): ...
 
 
 def limit(msgs: list[str], name: str, v: float, lo: float, hi: float, unit: str = "") -> float:

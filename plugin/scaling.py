@@ -16,14 +16,15 @@ from __future__ import annotations
 from dataclasses import replace
 
 from .config import ConfigError
-from .interfaces import EngineInputs
+from .cycle.turbojet import GexxParams, Scaling
+from .interfaces import engine_inputs
 from .units import P_SL_PSIA, T_SL_DEGR
 
 
 def sls_max_thrust_lbf(model) -> float:
     """Net thrust at sea-level static, ISA, lever at its maximum."""
     _, hi = model.lever_range
-    _, out = model.initial_state(EngineInputs(hi, P_SL_PSIA, T_SL_DEGR, P_SL_PSIA, 0.0))
+    _, out = model.initial_state(engine_inputs(hi, P_SL_PSIA, T_SL_DEGR, P_SL_PSIA))
     return out.thrust_lbf
 
 
@@ -31,14 +32,13 @@ def scale_engine(base, *, name: str, flow_factor: float | None, rated_thrust_lbf
                  mass_exponent: float, base_name: str):
     """A new model of the same kind as base, k times its flow (k given, or from a rated thrust)."""
     p = base.p
-    if not hasattr(p, "scaling"):
+    if not isinstance(p, GexxParams):
         raise ConfigError(f"{name}: flow scaling is available for GEXX-type engines; "
                           f"'{base_name}' ({base.kind}) is sized from its own design data instead")
     if p.scaling.flow_factor != 1.0:
         raise ConfigError(f"{name}: base engine '{base_name}' is itself scaled; scale the original")
     if flow_factor is None:
         flow_factor = rated_thrust_lbf / sls_max_thrust_lbf(base)
-    from .cycle.turbojet import Scaling
     params = replace(p, name=name, control=p.control.scaled(flow_factor),
                      scaling=Scaling(flow_factor=flow_factor, mass_exponent=mass_exponent,
                                      base_engine=base_name,

@@ -13,7 +13,6 @@ tables). The numbers behind it: scripts/tf_report.py.
 from __future__ import annotations
 
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -22,7 +21,7 @@ sys.path.insert(0, str(ROOT / "scripts"))
 
 from plugin.atmosphere import flight_condition      # noqa: E402
 from plugin.engines import load_engine               # noqa: E402
-from plugin.interfaces import EngineInputs           # noqa: E402
+from plugin.interfaces import EngineInputs, engine_inputs, with_command, with_lever  # noqa: E402
 from svg_panels import H, W, panel                   # noqa: E402
 
 COLOURS = {"aerothermo": "#1f77b4", "tf": "#ff7f0e"}
@@ -30,7 +29,7 @@ COLOURS = {"aerothermo": "#1f77b4", "tf": "#ff7f0e"}
 
 def condition(m, alt_ft: float, mach: float, **kw) -> EngineInputs:
     fc = flight_condition(alt_ft, mach, 0.0, m.p.inlet_recovery)
-    return EngineInputs(0.0, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, **kw)
+    return engine_inputs(0.0, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach, **kw)
 
 
 def slam(m, alt_ft: float, mach: float, dt: float = 1 / 60, until: float = 40.0):
@@ -39,7 +38,7 @@ def slam(m, alt_ft: float, mach: float, dt: float = 1 / 60, until: float = 40.0)
     rows = []
     for k in range(int(round(until / dt))):
         t = k * dt
-        s, o = m.step(s, replace(inp, lever=1.0 if 1.0 <= t < 20.0 else 0.0), dt)
+        s, o = m.step(s, with_lever(inp, 1.0 if 1.0 <= t < 20.0 else 0.0), dt)
         rows.append(((k + 1) * dt, o))
     return rows
 
@@ -50,7 +49,7 @@ def ground_start(m, dt: float = 0.05, until: float = 70.0):
     rows = []
     for k in range(int(round(until / dt))):
         if k * dt >= 10.0:
-            inp = replace(inp, cutoff=False)
+            inp = with_command(inp, cutoff=False)
         s, o = m.step(s, inp, dt)
         rows.append(((k + 1) * dt, o))
     return rows

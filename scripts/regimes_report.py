@@ -1,22 +1,22 @@
 """Issue 4 figures: start, rundown, windmill and relight of gexx and cf6-class, stepped through the
 same engine models the command line uses. Run: python scripts/regimes_report.py"""
 import math
-from dataclasses import replace
 from plugin.engines import load_engine
-from plugin.interfaces import EngineInputs
+from plugin.interfaces import engine_inputs, with_command
 from plugin.atmosphere import flight_condition
 def run(m, alt, mach, running, events, until, dt=0.02):
     fc = flight_condition(alt, mach, 0.0, m.p.inlet_recovery)
     lo,_ = m.lever_range
-    inp = EngineInputs(lo, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, cutoff=not running)
+    inp = engine_inputs(lo, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach,
+                        cutoff=not running)
     for te, kv in events:
-        if te == 0: inp = replace(inp, **kv)
+        if te == 0: inp = with_command(inp, **kv)
     s, o = m.initial_state(inp, running=running)
     rows=[(0.0,o)]
     for k in range(1, int(until/dt)+1):
         t=(k-1)*dt
         for te, kv in events:
-            if te>0 and te-dt/2 <= t < te+dt/2: inp = replace(inp, **kv)
+            if te>0 and te-dt/2 <= t < te+dt/2: inp = with_command(inp, **kv)
         s,o = m.step(s, inp, dt); rows.append((k*dt,o))
     return rows, fc
 for name in ("gexx","cf6-class"):

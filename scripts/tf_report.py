@@ -6,7 +6,6 @@ python scripts/tf_report.py"""
 from __future__ import annotations
 
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -15,8 +14,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from plugin.atmosphere import flight_condition          # noqa: E402
 from plugin.engines import load_engine                   # noqa: E402
-from plugin.interfaces import EngineInputs               # noqa: E402
-from plugin.propulsion import Propulsion                 # noqa: E402
+from plugin.interfaces import engine_inputs, with_command, with_lever  # noqa: E402
 from plugin.tf.model import load_tf                      # noqa: E402
 
 RATED = 58000.0
@@ -24,12 +22,12 @@ RATED = 58000.0
 
 def cond(at, alt, mach, lever=0.0):
     fc = flight_condition(alt, mach, 0.0, at.p.inlet_recovery)
-    return EngineInputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+    return engine_inputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach)
 
 
 def main() -> None:
     from test_tf import part60_times, slam
-    at = load_engine("cf6-class").full
+    at = load_engine("cf6-class").running_model
     tf = load_tf(ROOT / "engines" / "cf6-class", at)
     worst = {}
     for alt in (0.0, 20000.0, 35000.0):
@@ -65,18 +63,19 @@ def main() -> None:
         dev = max(abs(f - ref[t]) for t, f, _, _ in slam(tf, inp, 1 / hz, until=30.0) if t in ref)
         print(f"update rate {hz} Hz against 240 Hz: thrust within {100 * dev / RATED:.2f} % of rated")
     worst_f = worst_n = 0.0
+    full = {m: load_engine("cf6-class", model=m) for m in ("aerothermo", "tf")}
     for start, to in (("aerothermo", "tf"), ("tf", "aerothermo")):
         for t_sw in (2.5, 4.0, 22.0):
-            p = Propulsion(["cf6-class"], start)
-            s, o = p.engine(0).initial_state(inp)
+            src, dst = full[start], full[to]
+            s, o = src.initial_state(inp)
             t = 0.0
             while t < t_sw - 1e-9:
-                cur = replace(inp, lever=1.0 if 1.0 <= t < 20.0 else 0.0)
+                cur = with_lever(inp, 1.0 if 1.0 <= t < 20.0 else 0.0)
                 prev = o
-                s, o = p.step(0, s, cur, 1 / 120, t)
+                s, o = src.step(s, cur, 1 / 120)
                 t += 1 / 120
-            s = p.switch(0, to, s, cur)
-            s, o2 = p.step(0, s, cur, 1 / 120, t)
+            s = dst.continue_from(s, src, cur)
+            s, o2 = dst.step(s, cur, 1 / 120)
             worst_f = max(worst_f, abs(o2.thrust_lbf - o.thrust_lbf) - abs(o.thrust_lbf
                                                                           - prev.thrust_lbf))
             worst_n = max(worst_n, abs(o2.n1_pct - o.n1_pct), abs(o2.n2_pct - o.n2_pct))
@@ -85,19 +84,28 @@ def main() -> None:
     regimes()
 
 
+def _apply(inp, kv):
+    """inp with the commands of kv and its start-air pressure (start_air_psia)."""
+    kv = dict(kv)
+    if "start_air_psia" in kv:
+        inp = inp._replace(supply=inp.supply._replace(start_air_psia=kv.pop("start_air_psia")))
+    return with_command(inp, **kv)
+
+
 def _fly(m, alt, mach, running, events, until, dt=0.02):
     fc = flight_condition(alt, mach, 0.0, m.p.inlet_recovery)
-    inp = EngineInputs(0.0, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, cutoff=not running)
+    inp = engine_inputs(0.0, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach,
+                        cutoff=not running)
     for te, kv in events:
         if te == 0:
-            inp = replace(inp, **kv)
+            inp = _apply(inp, kv)
     s, o = m.initial_state(inp, running=running)
     rows = [(0.0, o)]
     for k in range(1, int(round(until / dt)) + 1):
         t = (k - 1) * dt
         for te, kv in events:
             if te > 0 and te - dt / 2 <= t < te + dt / 2:
-                inp = replace(inp, **kv)
+                inp = _apply(inp, kv)
         s, o = m.step(s, inp, dt)
         rows.append((k * dt, o))
     return rows

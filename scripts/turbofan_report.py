@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import itertools
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -19,12 +18,12 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from plugin.atmosphere import flight_condition  # noqa: E402
 from plugin.engines import load_engine  # noqa: E402
-from plugin.interfaces import EngineInputs  # noqa: E402
+from plugin.interfaces import engine_inputs, with_lever  # noqa: E402
 
 
 def inputs(model, alt, mach, thr, disa=0.0):
     fc = flight_condition(alt, mach, disa, model.p.inlet_recovery)
-    return EngineInputs(thr, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+    return engine_inputs(thr, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach)
 
 
 def times(t, y, t0):
@@ -55,7 +54,7 @@ def main() -> int:
     for k in range(1, int(round(30.0 / dt)) + 1):
         t0 = (k - 1) * dt
         lever = 1.0 if 1.0 - dt / 2 <= t0 < 15.0 - dt / 2 else 0.0
-        s, o = m.step(s, replace(inp0, lever=lever), dt)
+        s, o = m.step(s, with_lever(inp0, lever), dt)
         rows.append((k * dt, o.thrust_lbf, o.n1_pct))
     r = np.array(rows)
     acc, dec = r[r[:, 0] < 15.0], r[r[:, 0] >= 14.0]

@@ -3,14 +3,12 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 import pytest
 
-from plugin.interfaces import EngineInputs
+from plugin.interfaces import engine_inputs, with_lever
 
-SLS = EngineInputs(100.0, 14.696, 518.67, 14.696)
+SLS = engine_inputs(100.0, 14.696, 518.67, 14.696)
 
 
 def trajectory(model, dt):
@@ -20,7 +18,7 @@ def trajectory(model, dt):
     for k in range(1, n + 1):
         t_start = (k - 1) * dt
         pla = 70.0 if 1.0 - dt / 2 <= t_start < 10.0 - dt / 2 else 100.0
-        s, o = model.step(s, replace(SLS, lever=pla), dt)
+        s, o = model.step(s, with_lever(SLS, pla), dt)
         t.append(k * dt)
         rows.append((o.n_rpm, o.p3_psia, o.w2_lbm_s))
     return np.array(t), np.array(rows)

@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from conftest import csv_rows, run_cli
+from conftest import csv_rows, cli
 
 # per engine: the idle lever, the start-air pressure that makes it hang, the one that starts it
 ENGINES = {
@@ -23,7 +23,7 @@ def fly(engine: str, *args: str, init: str = "off", until: float = 120.0, every:
            "--csv", "-", "--dt", "0.02"]
     if alt is not None:
         cmd += ["--alt-ft", str(alt), "--mach", str(mach)]
-    proc = run_cli(*cmd, *args)
+    proc = cli(*cmd, *args)
     rows = csv_rows(proc.stdout)
     for r in rows:
         for k in ("time_s", "n1_pct", "n2_pct", "thrust_lbf", "fuel_flow_pph", "egt_degR",
@@ -179,24 +179,56 @@ def test_relight(engine, alt, mach, starter, relights):
 def test_parameter_sweep_is_finite(engine):
     """Starts at rest over a grid of start-air pressures, altitudes and Mach numbers, and shut-
     downs from idle there: every output finite, no exception (the model never raises)."""
-    from dataclasses import replace
-
     from plugin.atmosphere import flight_condition
     from plugin.engines import load_engine
-    from plugin.interfaces import EngineInputs
+    from plugin.interfaces import engine_inputs, with_command
     m = load_engine(engine)
     lo, _ = m.lever_range
     for alt in (0.0, 20000.0, 40000.0):
         for mach in (0.0, 0.5, 0.9):
             fc = flight_condition(alt, mach, 0.0, m.p.inlet_recovery)
-            base = EngineInputs(lo, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+            base = engine_inputs(lo, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach)
             base, _ = m.clamp_inputs(base)
             for air in (0.0, 20.0, 35.0, 50.0, 80.0):
-                inp = replace(base, starter=True, ignition=True, cutoff=True, start_air_psia=air)
+                inp = with_command(base, starter=True, ignition=True, cutoff=True)._replace(
+                    supply=base.supply._replace(start_air_psia=air))
                 s, o = m.initial_state(inp, running=False)
                 for k in range(400):
                     if k == 100:
-                        inp = replace(inp, cutoff=False)
+                        inp = with_command(inp, cutoff=False)
                     s, o = m.step(s, inp, 0.05)
                     vals = (o.n1_pct, o.n2_pct, o.thrust_lbf, o.fuel_flow_pph, o.egt_degR)
                     assert all(math.isfinite(v) for v in vals), (alt, mach, air, k, o)
+
+
+@pytest.mark.parametrize("model", ["aerothermo", "tf"])
+def test_a_dry_tank_is_a_cutoff(engine, model):
+    """No fuel from the feed tank (supply.fuel False) with the fuel lever open behaves exactly as
+    the fuel lever at cutoff: the flame goes out, the engine runs down to windmill; when the tank
+    gives fuel again, ignition on, it relights as a windmill relight does (in process)."""
+    if model == "tf" and engine != "cf6-class":
+        pytest.skip("transfer-function models are generated for turbofans")
+    from plugin.atmosphere import flight_condition
+    from plugin.engines import load_engine
+    from plugin.interfaces import engine_inputs, with_command
+    m = load_engine(engine, model=model)
+    fc = flight_condition(20000.0, 0.75, 0.0, m.p.inlet_recovery)
+    base = engine_inputs(m.lever_range[0], fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s,
+                         fc.mach)
+    dry = base._replace(supply=base.supply._replace(fuel=False))
+    relight = with_command(base, ignition=True)
+    runs = []
+    for off in (with_command(base, cutoff=True), dry):
+        s, o = m.initial_state(base)
+        trace = []
+        for k in range(int(150.0 / 0.05)):
+            t = k * 0.05
+            inp = base if t < 0.5 else off if t < 60.5 else relight
+            s, o = m.step(s, inp, 0.05)
+            trace.append((o.phase, o.lit, o.n2_pct, o.fuel_flow_pph, o.thrust_lbf))
+        runs.append(trace)
+    cut, tank = runs
+    assert tank == cut
+    at_60 = tank[int(60.0 / 0.05)]
+    assert at_60[0] == "windmill" and not at_60[1] and at_60[3] == 0.0
+    assert tank[-1][0] == "run"

@@ -3,13 +3,11 @@ same speeds and temperatures; a rated-thrust copy reaches its rating."""
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import pytest
 
 from plugin.atmosphere import flight_condition
 from plugin.engines import load_engine
-from plugin.interfaces import EngineInputs
+from plugin.interfaces import engine_inputs, with_lever
 
 
 def write_scaled(folder, **keys):
@@ -28,7 +26,7 @@ def x10(tmp_path_factory):
                                           (20000.0, 0.6, 85.0), (35000.0, 0.8, 100.0)])
 def test_ten_times_the_flow(gexx, x10, alt, mach, pla):
     fc = flight_condition(alt, mach)
-    inp = EngineInputs(pla, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+    inp = engine_inputs(pla, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
     _, a = gexx.initial_state(inp)
     _, b = x10.initial_state(inp)
     assert b.thrust_lbf == pytest.approx(10.0 * a.thrust_lbf, rel=0.005)
@@ -41,12 +39,12 @@ def test_ten_times_the_flow(gexx, x10, alt, mach, pla):
 
 def test_bigger_engine_spools_slower_by_the_documented_rule(gexx, x10):
     """Inertia ~ k^1.5 at constant rpm: the initial deceleration rate after a slam is sqrt(k) lower."""
-    inp = EngineInputs(100.0, 14.696, 518.67, 14.696)
+    inp = engine_inputs(100.0, 14.696, 518.67, 14.696)
     out = []
     for m in (gexx, x10):
         s, _ = m.initial_state(inp)
         for _ in range(3):
-            s, o = m.step(s, replace(inp, lever=70.0), 0.02)
+            s, o = m.step(s, with_lever(inp, 70.0), 0.02)
         out.append(o.ndot_rpm_s)
     assert out[0] < 0 and out[1] < 0
     assert out[0] / out[1] == pytest.approx(10.0 ** 0.5, rel=0.05)
@@ -54,12 +52,12 @@ def test_bigger_engine_spools_slower_by_the_documented_rule(gexx, x10):
 
 def test_rated_thrust_sets_the_factor(tmp_path):
     m = load_engine(write_scaled(tmp_path / "gexx-big", rated_thrust_lbf=58000.0))
-    _, o = m.initial_state(EngineInputs(100.0, 14.696, 518.67, 14.696))
+    _, o = m.initial_state(engine_inputs(100.0, 14.696, 518.67, 14.696))
     assert o.thrust_lbf == pytest.approx(58000.0, rel=1e-3)
     assert m.p.scaling.flow_factor == pytest.approx(58000.0 / 2100.0, rel=0.02)
 
 
 def test_shipped_stand_in_reaches_its_rating():
     m = load_engine("gexx-58k")
-    _, o = m.initial_state(EngineInputs(100.0, 14.696, 518.67, 14.696))
+    _, o = m.initial_state(engine_inputs(100.0, 14.696, 518.67, 14.696))
     assert o.thrust_lbf == pytest.approx(58000.0, rel=1e-3)

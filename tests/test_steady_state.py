@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from plugin.atmosphere import flight_condition
-from plugin.interfaces import EngineInputs
+from plugin.interfaces import engine_inputs
 from plugin.units import S_PER_H
 
 CONDITIONS = [(0.0, 0.0), (20000.0, 0.6), (35000.0, 0.8)]
@@ -16,7 +16,8 @@ LEVERS = [70.0, 85.0, 100.0]
 
 def inputs(alt, mach, disa, pla, bleed=0.0):
     fc = flight_condition(alt, mach, disa)
-    return EngineInputs(pla, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, bleed)
+    return engine_inputs(pla, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach,
+                         bleed_frac=bleed)
 
 
 @pytest.mark.parametrize("alt,mach", CONDITIONS)
@@ -39,7 +40,7 @@ def test_balanced_start(gexx, alt, mach, disa, pla):
                                                 rel=1e-3)
     # net thrust is positive and below gross thrust by the ram drag
     assert 0.0 < o0.thrust_lbf < o0.thrust_gross_lbf + 1e-9
-    assert o0.ram_drag_lbf == pytest.approx(o0.w2_lbm_s * inp.v0_ft_s / 32.174)
+    assert o0.ram_drag_lbf == pytest.approx(o0.w2_lbm_s * inp.flight.v0_ft_s / 32.174)
 
 
 def test_bleed_is_a_fraction_of_compressor_flow(gexx):
@@ -73,17 +74,16 @@ def test_models_never_raise_on_physics(name):
     """Abrupt or impossible engine-face conditions: the model holds or flags, never raises; after
     a reposition (face and ambient pressure jump together) and back it recovers."""
     import math
-    from dataclasses import replace
     from plugin.engines import load_engine
     m = load_engine(name)
-    inp = EngineInputs(m.lever_range[1], 14.696, 518.67, 14.696)
+    inp = engine_inputs(m.lever_range[1], 14.696, 518.67, 14.696)
     s0, _ = m.initial_state(inp)
     rated = 2100.0 if name == "gexx" else 58000.0
     for case in (dict(p2_psia=3.0, pamb_psia=3.0), dict(p2_psia=3.0), dict(pamb_psia=30.0),
                  dict(t2_degR=390.0)):
         s = s0
         for _ in range(100):
-            s, o = m.step(s, replace(inp, **case), m.p.native_dt_s)
+            s, o = m.step(s, inp._replace(flight=inp.flight._replace(**case)), m.p.native_dt_s)
         for f in o._fields:
             v = getattr(o, f)
             assert isinstance(v, (int, float, str, bool)), (case, f)

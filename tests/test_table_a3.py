@@ -8,7 +8,7 @@ import csv
 import pytest
 
 from a3_harness import printed_rows, step_counts
-from conftest import ROOT, csv_rows, run_cli
+from conftest import ROOT, csv_rows, cli
 
 # (Table A3 column, CSV column, tolerance, relative?)
 CHECKS = [("PNRM", "pnrm_pct", 0.01, False), ("P3Q2", "p3q2", 0.01, False),
@@ -23,7 +23,7 @@ def history():
     # Table A2: PLA 100 from TIME0, 70 from TIME = 1.02 (51 steps), 100 from TIME = 10.00.
     # The TIME0 evaluation is the model's t = 0 and the seed evaluates once more at its TIME 0,
     # so the seed's TIME T is the model's T + 0.02 s (see a3_harness.printed_rows).
-    proc = run_cli("engine", "gexx", "--init", "time0", "--at", "0", "pla=100",
+    proc = cli("engine", "gexx", "--init", "time0", "--at", "0", "pla=100",
                    "--at", "1.04", "pla=70", "--at", "10.02", "pla=100", "--until", "20.04",
                    "--csv", "-")
     return csv_rows(proc.stdout)

@@ -5,12 +5,11 @@ the engine command line and in fly."""
 from __future__ import annotations
 
 import shutil
-from dataclasses import replace
-from pathlib import Path
 
 import pytest
 
-from conftest import ROOT, csv_rows, run_cli
+from conftest import ROOT, csv_rows, cli
+from plugin.interfaces import with_lever, with_loads
 
 RATED_LBF = 58000.0
 
@@ -19,15 +18,15 @@ RATED_LBF = 58000.0
 def models():
     from plugin.engines import load_engine
     from plugin.tf.model import load_tf
-    at = load_engine("cf6-class").full
+    at = load_engine("cf6-class").running_model
     return at, load_tf(ROOT / "engines" / "cf6-class", at)
 
 
 def condition(at, alt, mach, lever=0.0):
     from plugin.atmosphere import flight_condition
-    from plugin.interfaces import EngineInputs
+    from plugin.interfaces import engine_inputs
     fc = flight_condition(alt, mach, 0.0, at.p.inlet_recovery)
-    return EngineInputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+    return engine_inputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach)
 
 
 def steady_pair_agrees(at, tf, inp, speeds=0.02, egt=0.02, fuel=0.02, thrust=0.02):
@@ -86,17 +85,17 @@ def test_bleed_and_offtake_offsets(models, bleed, offtake):
     at, tf = models
     for alt, mach in ((0.0, 0.0), (20000.0, 0.5), (35000.0, 0.8)):
         for lever in (0.0, 0.5, 1.0):
-            inp, _ = at.clamp_inputs(replace(condition(at, alt, mach, lever), bleed_frac=bleed,
-                                             offtake_hp=offtake))
+            inp, _ = at.clamp_inputs(with_loads(condition(at, alt, mach, lever),
+                                                bleed_frac=bleed, offtake_hp=offtake))
             steady_pair_agrees(at, tf, inp, speeds=0.01, egt=0.015, fuel=0.04)
 
 
 def slam(model, inp, dt, until=40.0):
-    s, _ = model.initial_state(replace(inp, lever=0.0))
+    s, _ = model.initial_state(with_lever(inp, 0.0))
     out = []
     for k in range(int(round(until / dt))):
         t = k * dt
-        s, o = model.step(s, replace(inp, lever=1.0 if 1.0 <= t < 20.0 else 0.0), dt)
+        s, o = model.step(s, with_lever(inp, 1.0 if 1.0 <= t < 20.0 else 0.0), dt)
         out.append((round((k + 1) * dt, 6), o.thrust_lbf, o.n1_pct, o.n2_pct))
     return out
 
@@ -150,7 +149,7 @@ def _engine_cli(model, *args, init="running", alt=None, mach=None, until=120.0, 
            "--every", str(every), "--csv", "-", "--dt", "0.02"]
     if alt is not None:
         cmd += ["--alt-ft", str(alt), "--mach", str(mach)]
-    return csv_rows(run_cli(*cmd, *args).stdout)
+    return csv_rows(cli(*cmd, *args).stdout)
 
 
 def test_sub_idle_tables_reproduce_the_low_speed_gas_path(models):
@@ -158,7 +157,7 @@ def test_sub_idle_tables_reproduce_the_low_speed_gas_path(models):
     the generator writes), and a lookup between points is flagged only where it should be."""
     import numpy as np
     from plugin.engines import load_engine
-    from plugin.interfaces import EngineInputs
+    from plugin.interfaces import engine_inputs
     from plugin.tf import subidle_tables as st
     from plugin.units import P_SL_PSIA, T_SL_DEGR
     at_eng = load_engine("cf6-class")
@@ -167,7 +166,7 @@ def test_sub_idle_tables_reproduce_the_low_speed_gas_path(models):
     rec = at_eng.low_params.inlet_recovery
     for i, j, k, m in ((0, 6, 1, 3), (3, 8, 4, 0), (4, 12, 5, 0), (1, 10, 3, 5)):
         ram, n2c, ratio, qc = st.RAM[i], st.N2C_PCT[j], st.N1_RATIO[k], st.QC_LBM_S[m]
-        inp = EngineInputs(0.0, P_SL_PSIA * rec, T_SL_DEGR, P_SL_PSIA / ram, 0.0)
+        inp = engine_inputs(0.0, P_SL_PSIA * rec, T_SL_DEGR, P_SL_PSIA / ram)
         n1 = ratio * n2c / 100.0 * at_eng.n1_design_rpm
         n2 = n2c / 100.0 * at_eng.n2_design_rpm
         _, r, ok = at_eng.low.solve(at_eng._fresh_guesses(
@@ -224,7 +223,7 @@ def test_fly_with_tf_engines_matches_the_aerothermo_take_off_roll():
     script = str(ROOT / "scripts" / "b747p_takeoff_roll.xml")
     runs = {}
     for model in ("aerothermo", "tf"):
-        rows = csv_rows(run_cli("fly", "--no-rerun", "--model", model, script, "--csv", "-",
+        rows = csv_rows(cli("fly", "--no-rerun", "--model", model, script, "--csv", "-",
                                 "--quiet", "--every", "120").stdout)
         runs[model] = rows
         assert {float(rows[-1][f"propulsion/engine[{i}]/model"]) for i in range(4)} == \
@@ -243,7 +242,7 @@ def test_tf_generate_writes_a_loadable_file(tmp_path, models):
     shutil.copytree(ROOT / "engines" / "cf6-class", eng)
     shutil.copytree(ROOT / "engines" / "gexx", tmp_path / "gexx")     # the maps it refers to
     (eng / "tf.toml").unlink()
-    proc = run_cli("tf-generate", str(eng), "--alts", "0,20000", "--machs", "0,0.5")
+    proc = cli("tf-generate", str(eng), "--alts", "0,20000", "--machs", "0,0.5")
     assert "4 flight conditions" in proc.stdout
     text = (eng / "tf.toml").read_text()
     assert "engine_data_sha256" in text and "generator_version" in text and "date" in text
@@ -252,7 +251,7 @@ def test_tf_generate_writes_a_loadable_file(tmp_path, models):
     _, a = at.initial_state(inp)
     _, b = tf.initial_state(inp)
     assert b.n1_pct == pytest.approx(a.n1_pct, rel=0.02)
-    bad = run_cli("tf-generate", str(eng), "--alts", "0", check=False)
+    bad = cli("tf-generate", str(eng), "--alts", "0", check=False)
     assert bad.returncode == 2 and "at least two increasing" in bad.stderr
 
 
@@ -277,10 +276,10 @@ def test_off_standard_days_by_similarity(models, disa_degR):
     net thrust within 2 % (as the steady test), fuel within 2.5 % (2.2 % at 35,000 ft M0.8 idle on
     the cold day)."""
     from plugin.atmosphere import flight_condition
-    from plugin.interfaces import EngineInputs
+    from plugin.interfaces import engine_inputs
     at, tf = models
     for alt, mach in ((0.0, 0.5), (20000.0, 0.5), (35000.0, 0.8)):
         for lever in (0.0, 0.5, 1.0):
             fc = flight_condition(alt, mach, disa_degR, at.p.inlet_recovery)
-            inp = EngineInputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+            inp = engine_inputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach)
             steady_pair_agrees(at, tf, inp, fuel=0.025)

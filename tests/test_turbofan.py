@@ -4,15 +4,13 @@ the envelope with mass/energy/power balance, real-time balance accuracy, slams, 
 from __future__ import annotations
 
 import itertools
-from dataclasses import replace
-
 import numpy as np
 import pytest
 
-from conftest import csv_rows, run_cli
+from conftest import csv_rows, cli
 from plugin.atmosphere import flight_condition
 from plugin.engines import load_engine
-from plugin.interfaces import EngineInputs
+from plugin.interfaces import engine_inputs, with_lever
 from plugin.units import S_PER_H
 
 RATED_LBF = 58000.0
@@ -20,13 +18,14 @@ RATED_LBF = 58000.0
 
 @pytest.fixture(scope="module")
 def fan():
-    return load_engine("cf6-class").full      # the running engine itself: its balance internals
+    return load_engine("cf6-class").running_model      # its balance internals
 
 
 def at(model, alt, mach, thr, disa=0.0, bleed=0.0, offtake=0.0):
     fc = flight_condition(alt, mach, disa, model.p.inlet_recovery)
-    inp, msgs = model.clamp_inputs(EngineInputs(thr, fc.p2_psia, fc.t2_degR, fc.pamb_psia,
-                                                fc.v0_ft_s, bleed, offtake))
+    inp, msgs = model.clamp_inputs(engine_inputs(thr, fc.p2_psia, fc.t2_degR, fc.pamb_psia,
+                                                 fc.v0_ft_s, fc.mach, bleed_frac=bleed,
+                                                 offtake_hp=offtake))
     assert not msgs
     return inp
 
@@ -48,7 +47,7 @@ def cruise_throttle(model, inp, frac):
     lo, hi = 0.3, 1.0
     for _ in range(25):
         mid = 0.5 * (lo + hi)
-        _, o = model.initial_state(replace(inp, lever=mid))
+        _, o = model.initial_state(with_lever(inp, mid))
         lo, hi = (mid, hi) if o.thrust_lbf < frac * top.thrust_lbf else (lo, mid)
     return top, o
 
@@ -133,7 +132,7 @@ def slam(model, dt, t_end=24.0, check_converged=False):
     for k in range(1, int(round(t_end / dt)) + 1):
         t_start = (k - 1) * dt
         lever = 1.0 if 1.0 - dt / 2 <= t_start < 12.0 - dt / 2 else 0.0
-        inp = replace(inp0, lever=lever)
+        inp = with_lever(inp0, lever)
         s, o = model.step(s, inp, dt)
         if check_converged and k % 3 == 0:
             c = model.converged(s, inp)
@@ -158,7 +157,7 @@ def test_fixed_pass_balance_through_slams(reference_slam):
 def test_fixed_pass_balance_at_steady_states(fan, alt, mach, thr):
     """Start off balance (the steady state of another lever), run to steady running, compare."""
     inp = at(fan, alt, mach, thr)
-    s, _ = fan.initial_state(replace(inp, lever=max(0.0, thr - 0.1)))
+    s, _ = fan.initial_state(with_lever(inp, max(0.0, thr - 0.1)))
     for _ in range(int(25.0 / fan.p.native_dt_s)):
         s, o = fan.step(s, inp, fan.p.native_dt_s)
     c = fan.converged(s, inp)
@@ -225,7 +224,7 @@ def test_part60_times_reported(reference_slam):
 
 
 def test_engine_cli_runs_the_turbofan():
-    proc = run_cli("engine", "cf6-class", "--alt-ft", "35000", "--mach", "0.8", "--at", "0",
+    proc = cli("engine", "cf6-class", "--alt-ft", "35000", "--mach", "0.8", "--at", "0",
                    "throttle=0.8", "--until", "0.5", "--every", "10", "--csv", "-")
     rows = csv_rows(proc.stdout)
     for col in ("bpr", "opr", "thrust_core_lbf", "thrust_bypass_lbf", "n1_pct", "n2_pct",

@@ -7,6 +7,9 @@ proportional error with rate damping; the request is max(min(N1 demand, N1 max, 
 N2 minimum), so the loop that asks least fuel among the demand and the upper limiters governs unless
 the idle (N2 minimum) governor asks more. RU is then held inside the acceleration and deceleration
 schedules, and the fuel flow inside its limits.
+
+The EEC reads N1, N2, P3, T2 and EGT through the inputs' Sensed record (a number there replaces
+the true value: a failed or biased sensor). Steady states are solved with true sensors.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import math
 from dataclasses import dataclass
 
 from ..config import Section, load, num, nums
+from ..interfaces import TRUE_SENSORS
 from ..tables import fct
 from ..units import T_SL_DEGR
 
@@ -56,9 +60,9 @@ class TurbofanControl:
         n1c = self.n1c_idle_pct + lever * (self.n1c_max_pct - self.n1c_idle_pct)
         return n1c / 100.0 * n1_design_rpm * math.sqrt(t2_degR / T_SL_DEGR)
 
-    def _errors(self, inp, n1, n2, egt_degR, n1d, n2d):
+    def _errors(self, lever, t2_degR, n1, n2, egt_degR, n1d, n2d):
         """Proportional errors of every loop (positive: the loop wants more fuel)."""
-        e_n1 = (self.n1_demand_rpm(inp.lever, inp.t2_degR, n1d) - n1) / n1d
+        e_n1 = (self.n1_demand_rpm(lever, t2_degR, n1d) - n1) / n1d
         e_n1max = self.n1_max_pct / 100.0 - n1 / n1d
         e_n2max = self.n2_max_pct / 100.0 - n2 / n2d
         e_egt = (self.egt_max_degR - egt_degR) / 1000.0
@@ -66,15 +70,30 @@ class TurbofanControl:
         return e_n1, e_n2min, e_n1max, e_n2max, e_egt
 
     def step(self, inp, dt_s, n1, n2, n1dot, n2dot, p3_psia, egt_degR, ru, n1d, n2d):
-        """Fuel flow (pph) and ratio units after one control step."""
-        e_n1, e_n2min, e_n1max, e_n2max, e_egt = self._errors(inp, n1, n2, egt_degR, n1d, n2d)
+        """Fuel flow (pph) and ratio units after one control step, from the true speeds, P3 and
+        EGT or, where inp.sensed has a reading, from that."""
+        t2 = inp.flight.t2_degR
+        sn = inp.sensed
+        if sn is not TRUE_SENSORS:
+            if sn.n1_pct is not None:
+                n1 = sn.n1_pct / 100.0 * n1d
+            if sn.n2_pct is not None:
+                n2 = sn.n2_pct / 100.0 * n2d
+            if sn.p3_psia is not None:
+                p3_psia = sn.p3_psia
+            if sn.t2_degR is not None:
+                t2 = sn.t2_degR
+            if sn.egt_degR is not None:
+                egt_degR = sn.egt_degR
+        e_n1, e_n2min, e_n1max, e_n2max, e_egt = self._errors(inp.command.lever, t2, n1, n2,
+                                                              egt_degR, n1d, n2d)
         d1 = self.tau_n1_s * n1dot / n1d
         d2 = self.tau_n2_s * n2dot / n2d
         r = min(self.k_n1_per_s * (e_n1 - d1), self.k_n1_per_s * (e_n1max - d1),
                 self.k_n2_per_s * (e_n2max - d2), self.k_egt_per_s * e_egt)
         r = max(r, self.k_n2_per_s * (e_n2min - d2))
         ru = ru * math.exp(r * dt_s)          # exact for a constant request: rate-independent
-        n2c = 100.0 * n2 / n2d / math.sqrt(inp.t2_degR / T_SL_DEGR)
+        n2c = 100.0 * n2 / n2d / math.sqrt(t2 / T_SL_DEGR)
         lo = fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_decel)
         hi = fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_accel)
         ru = lo if ru < lo else hi if ru > hi else ru
@@ -89,14 +108,14 @@ class TurbofanControl:
 
     def _selected(self, inp, out, n1d, n2d) -> float:
         """The governors' selected request at a steady point (rate terms are zero there)."""
-        e_n1, e_n2min, e_n1max, e_n2max, e_egt = self._errors(inp, out.n1_rpm, out.n2_rpm,
-                                                              out.t45_degR, n1d, n2d)
+        e_n1, e_n2min, e_n1max, e_n2max, e_egt = self._errors(
+            inp.command.lever, inp.flight.t2_degR, out.n1_rpm, out.n2_rpm, out.t45_degR, n1d, n2d)
         k1, k2, k3 = self.k_n1_per_s, self.k_n2_per_s, self.k_egt_per_s
         return max(min(k1 * e_n1, k1 * e_n1max, k2 * e_n2max, k3 * e_egt), k2 * e_n2min)
 
     def ru_limits(self, inp, n2_rpm: float, n2d: float) -> tuple[float, float]:
         """Deceleration and acceleration schedule values (Wf/P3) at this core speed."""
-        n2c = 100.0 * n2_rpm / n2d / math.sqrt(inp.t2_degR / T_SL_DEGR)
+        n2c = 100.0 * n2_rpm / n2d / math.sqrt(inp.flight.t2_degR / T_SL_DEGR)
         return (fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_decel),
                 fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_accel))
 
@@ -109,7 +128,8 @@ class TurbofanControl:
             return (out.wf_pph - self.wf_min_pph) / self.wf_min_pph
         if loop == "wfmax":
             return (out.wf_pph - self.wf_max_pph) / self.wf_max_pph
-        errs = dict(zip(LOOPS, self._errors(inp, out.n1_rpm, out.n2_rpm, out.t45_degR, n1d, n2d)))
+        errs = dict(zip(LOOPS, self._errors(inp.command.lever, inp.flight.t2_degR, out.n1_rpm,
+                                            out.n2_rpm, out.t45_degR, n1d, n2d)))
         return errs[loop]
 
     def steady_admissible(self, loop, inp, out, n1d, n2d) -> bool:

@@ -1,12 +1,29 @@
 """GEXX fuel control CNTRL (AIR4548B Appendix A): speed demand from PLA, pressure-ratio demand,
-rate-limited fuel flow and nozzle area, nominal VSV schedule (errata #11 on the A8 error sign)."""
+rate-limited fuel flow and nozzle area, nominal VSV schedule (errata #11 on the A8 error sign).
+
+The control reads the speed, T2 and P3 through the inputs' Sensed record (``measured``)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 from ..config import Section, load, num, nums
+from ..interfaces import Sensed
 from ..tables import fct
+
+
+def measured(sensed: Sensed, n_rpm: float, t2_degR: float, p3q2: float, p2_psia: float,
+             design_rpm: float) -> tuple[float, float, float]:
+    """(speed rpm, T2 degR, P3/P2) as the control reads them: the true values, or the sensors'
+    readings where sensed has one (single spool: n1_pct, else n2_pct; P2 is not sensed)."""
+    n_pct = sensed.n1_pct if sensed.n1_pct is not None else sensed.n2_pct
+    if n_pct is not None:
+        n_rpm = n_pct / 100.0 * design_rpm
+    if sensed.t2_degR is not None:
+        t2_degR = sensed.t2_degR
+    if sensed.p3_psia is not None:
+        p3q2 = sensed.p3_psia / p2_psia
+    return n_rpm, t2_degR, p3q2
 
 
 @dataclass(frozen=True, slots=True)

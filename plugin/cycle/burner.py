@@ -21,13 +21,14 @@ class Burner:
         return load(Burner, s)
 
     def evaluate(self, w36_lbm_s: float, wf_lbm_s: float, t3_degR: float, p3_psia: float,
-                 tm_metal_degR: float, loss_scale: float):
+                 tm_metal_degR: float, loss_scale: float, eff: float = 1.0):
         """Returns (T4, P4, W4, FAR4, heat to metal QPC in Btu/s).
 
-        loss_scale divides the W^2 loss coefficient (1/k^2 for an engine scaled by flow k).
+        loss_scale divides the W^2 loss coefficient (1/k^2 for an engine scaled by flow k); eff
+        scales the combustion temperature rise (the burner's health, 1 when new).
         """
         far = wf_lbm_s / w36_lbm_s
-        t4a = t3_degR + self.dt_per_far_degR * far * (1.0 - self.dt_far_curvature * far)
+        t4a = t3_degR + self.dt_per_far_degR * far * (1.0 - self.dt_far_curvature * far) * eff
         p4 = p3_psia - self.pressure_loss_coeff * loss_scale * w36_lbm_s * w36_lbm_s \
             * t3_degR / p3_psia
         # heat soak: metal at TMPC exchanges with the mean gas temperature (Eq. 3)

@@ -110,9 +110,11 @@ class CompressorMap:
                        pnrm_max_pct=m.pnrm0_pct + m.dpnrm_pct * (len(m.wqn) - 1))
 
     def evaluate(self, gh: float, pnrm: float, vsv_deg: float, rni: float,
-                 su_flow: float, su_loss: float) -> tuple[float, float, float]:
+                 su_flow: float, su_eff: float) -> tuple[float, float, float]:
         """Pressure ratio, map corrected flow WRB (lbm/s), HRM = dh/T (Btu/lbm/degR), and the
-        ideal and actual temperature-rise ratios (their quotient is the adiabatic efficiency)."""
+        ideal and actual temperature-rise ratios (their quotient is the adiabatic efficiency).
+        su_flow scales the flow, su_eff the efficiency (the ideal rise at the same work): the
+        component's health, 1 when new."""
         s_w, s_l = self.vsv.scalars(pnrm, vsv_deg)
         n = len(self.wqn)
         i, f = segment(pnrm, self.pnrm0_pct, self.inv_dpnrm, n)
@@ -142,7 +144,7 @@ class CompressorMap:
         a = self.gh_ll
         ghll = a[i] + f * (a[i + 1] - a[i])
         a = self.gl_sl
-        glsl = su_loss * s_l * s_rl * (a[i] + f * (a[i + 1] - a[i]))
+        glsl = s_l * s_rl * (a[i] + f * (a[i + 1] - a[i]))
         a = self.vq_uqd
         vq = a[i] + f * (a[i + 1] - a[i])
         j, g = segment(vq, self.vq0, self.inv_dvq, len(self.xl_ssl))
@@ -151,7 +153,7 @@ class CompressorMap:
         if gh > 0.0:
             xlssl = xlssl / self.gh_ll_design
         ghr = s_w * (ghll + gh)
-        ghri = ghr - glsl - xlssl * gh * gh
+        ghri = (ghr - glsl - xlssl * gh * gh) * su_eff
         # pressure ratio and work
         gutr = self.tip_speed_gain * pnrm * pnrm
         tqi = gutr * ghri + 1.0

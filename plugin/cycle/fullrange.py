@@ -1,42 +1,35 @@
 """One engine through every regime: at rest, cranking, light-off, start, running, windmilling,
 running down and relighting.
 
-The running engine (idle and above) is the full aerothermo model (GEXX or the turbofan); below idle
-the low-speed gas path of ``subidle.py`` takes over, anchored on the full model's own ground-idle
-steady state. Both share the physical states that cross the hand-over: spool speeds, burner metal
-temperature, fuel flow. Every change of regime, phase, flame and starter engagement is decided in
-one method, ``_transitions``; the outputs the cockpit sees (thrust, EGT) are blended across a
-hand-over so that nothing jumps.
-
-Phases (code = position, also the JSBSim property ``propulsion/engine[i]/phase``):
-  0 off       at rest (N2 below 1 %), no flame, no starter
-  1 crank     starter engaged, no flame (dry or wet motoring)
-  2 lightoff  fuel and ignition on, flame not (yet) established
-  3 start     flame established, below idle (low-speed model): start or relight acceleration
-  4 run       idle and above (full model)
-  5 windmill  no flame, no starter, rotors driven by the ram air stream (P2/Pamb above 1.02)
-  6 rundown   no flame, no starter, spinning down without ram air
+The running engine (idle and above) is the full aerothermo model (GEXX or the turbofan) or the
+transfer-function model (its adapter lives in plugin/tf/fullrange.py); below idle a low-speed
+model takes over: the gas path of ``subidle.py`` by default, anchored on the full model's own
+ground-idle steady state. Both share the physical states that cross the hand-over: spool speeds,
+burner metal temperature, fuel flow. Every change of regime, phase, flame and starter engagement is
+decided by one function, ``phases.transitions``; the outputs the cockpit sees (thrust, EGT) are
+blended across a hand-over so that nothing jumps.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
 from ..config import load, num, nums, open_section
-from ..interfaces import EngineInputs
+from ..interfaces import EngineInputs, engine_inputs, with_lever
 from ..tables import fct
-from ..units import (BTU_S_PER_HP, J_FT_LBF_PER_BTU, P_SL_PSIA, S_PER_H, T_SL_DEGR,
-                     degC_to_degR)
+from ..units import (BTU_S_PER_HP, G_LBM_FT_PER_LBF_S2, J_FT_LBF_PER_BTU, P_SL_PSIA, S_PER_H,
+                     T_SL_DEGR, degC_to_degR)
+from .phases import FULL, LOW, RUNNING, PhaseLimits, transitions
 from .subidle import (BurnerChar, CompressorChar, NozzleChar, SubIdleModel, SubIdleParams,
                       TurbineChar, RAD_S_PER_RPM, starter_power_btu_s)
+from .turbofan import TurbofanOutputs
+from .turbojet import GexxOutputs
 
-PHASES = ("off", "crank", "lightoff", "start", "run", "windmill", "rundown")
-PHASE_CODES = {name: i for i, name in enumerate(PHASES)}
-LOW, FULL = 0, 1
-RAM_RATIO_WINDMILL = 1.02        # P2/Pamb above which a dead engine is windmilling (about M0.17)
+START_AIR_MAX_PSIA = 200.0       # start-air duct pressures accepted (clamped outside)
+RETRY_HANDUP_S = 2.0             # a failed hand-up to the full model is tried again after this
 
 
 # ------------------------------------------------------------------------------------ data
@@ -155,35 +148,34 @@ class FullRangeState(NamedTuple):
 
 # ------------------------------------------------------------------------------------ engine
 class FullRangeEngine:
-    """The full-envelope engine model: a full aerothermo model above idle, the low-speed model
-    below, one set of transitions. Satisfies the engine-model interface."""
+    """The full-envelope engine model: a full model above idle, a low-speed model below, one set
+    of transitions. Satisfies the engine-model interface.
 
-    def __init__(self, full, data: LowSpeedData, adapter, low_tables=None) -> None:
+    low_model: the low-speed model's factory, called with this engine once its low-speed
+    parameters, anchor and design speeds are set (the transfer-function model's tables, plugin/tf);
+    the gas path (subidle.SubIdleModel) by default."""
+
+    def __init__(self, full, data: LowSpeedData, adapter, low_model=None) -> None:
         self.full = full
+        self.running_model = full
         self.data = data
         self.ad = adapter
         self.p = full.p
         self.kind = full.kind
         self.spools = full.spools
-        self.takes_offtake = full.takes_offtake
+        self.capabilities = full.capabilities._replace(low_speed=True, model_switch=True)
         self.extra_columns = tuple(full.extra_columns) + ("starter_engaged", "lit")
-        scaling = getattr(full.p, "scaling", None)
-        mf = getattr(scaling, "mass_factor", 1.0)
         # a flow-scaled engine: starter and friction torques scale with its loads (flow), metal
         # heat capacity and inertia with its mass (plugin/scaling.py)
-        self.load_factor = getattr(scaling, "flow_factor", 1.0)
-        self.low_params, self.anchor = adapter.anchor(full, data, mf)
+        self.load_factor = adapter.flow_factor(full)
+        self.low_params, self.anchor = adapter.anchor(full, data, adapter.mass_factor(full))
         self.n1_design_rpm, self.n2_design_rpm = adapter.design_speeds(full)
+        self._limits = PhaseLimits(data.burner, data.starter.cutout_pct, self.n2_design_rpm)
         # the N2 below which the full model is left, when it does not depend on the inlet
         # temperature (turbofans: the EEC's physical minimum N2)
         self._n2_down_rpm = data.handover.down_frac_of_idle * adapter.idle_n2_rpm(self, None) \
             if adapter.idle_fixed else None
-        if low_tables is None:
-            self.low = SubIdleModel(self.low_params)
-        else:           # the transfer-function model's sub-idle tables (plugin/tf/subidle_tables.py)
-            from ..tf.subidle_tables import SubIdleTableModel
-            self.low = SubIdleTableModel(self.low_params, low_tables, self.n1_design_rpm,
-                                         self.n2_design_rpm)
+        self.low = SubIdleModel(self.low_params) if low_model is None else low_model(self)
         if data.starter.cutout_pct >= 100.0 * self.anchor["n2_idle_rpm"] / self.n2_design_rpm:
             raise ValueError(f"{full.p.name}: starter cut-out {data.starter.cutout_pct} % is not "
                              "below ground idle")
@@ -200,24 +192,19 @@ class FullRangeEngine:
 
     def clamp_inputs(self, inp: EngineInputs):
         out, msgs = self.full.clamp_inputs(inp)
-        sa = inp.start_air_psia
-        if out is inp and (sa is None or 0.0 <= sa <= 200.0):
-            return inp, msgs
-        if sa is not None and not (0.0 <= sa <= 200.0):
-            msgs.append(f"start_air_psia = {sa:g} is outside 0..200 psia; set to "
-                        f"{min(max(sa, 0.0), 200.0):g}")
-            sa = min(max(sa, 0.0), 200.0)
-        return replace(out, starter=inp.starter, ignition=inp.ignition, cutoff=inp.cutoff,
-                       start_air_psia=sa), msgs
+        sa = inp.supply.start_air_psia
+        if sa is None or 0.0 <= sa <= START_AIR_MAX_PSIA:
+            return out, msgs
+        sa_new = min(max(sa, 0.0), START_AIR_MAX_PSIA)
+        msgs.append(f"start_air_psia = {sa:g} is outside 0..{START_AIR_MAX_PSIA:g} psia; set to "
+                    f"{sa_new:g}")
+        return out._replace(supply=out.supply._replace(start_air_psia=sa_new)), msgs
 
-    @property
-    def time0_state(self):
-        """The seed's TIME0 balance where the full model has one (GEXX)."""
-        if not hasattr(self.full, "time0_state"):
-            raise AttributeError("time0_state")
-        return self._time0_state
-
-    def _time0_state(self, inp: EngineInputs):
+    def time0_state(self, inp: EngineInputs):
+        """The seed's TIME0 balance (capabilities.time0: the GEXX model)."""
+        if not self.capabilities.time0:
+            raise TypeError(f"{self.p.name}: {self.kind} engines have no TIME0 balance (the "
+                            "seed's GEXX turbojet only); use initial_state")
         s, out = self.full.time0_state(inp)
         return self._wrap_full(s, out), out
 
@@ -237,23 +224,45 @@ class FullRangeEngine:
     def _at_rest(self, inp: EngineInputs):
         """Engine at rest, soaked at the engine-face temperature, no flame, fuel off."""
         x = self._x_rest(inp)
-        s = FullRangeState(LOW, None, tuple(x), 0.0, 0.0, 0.0, 0.0, inp.t2_degR, 0.0, False,
-                           False, False, 0.0, 0.0, inp.p2_psia, 0.0, 0.0, (), (), 0.0)
+        f = inp.flight
+        s = FullRangeState(LOW, None, tuple(x), 0.0, 0.0, 0.0, 0.0, f.t2_degR, 0.0, False,
+                           False, False, 0.0, 0.0, f.p2_psia, 0.0, 0.0, (), (), 0.0)
         return self._low_step(s, inp, 0.0)
 
     def _x_rest(self, inp: EngineInputs):
-        pr = inp.p2_psia / inp.pamb_psia
+        pr = inp.flight.p2_psia / inp.flight.pamb_psia
         if self.low_params.turbofan:
             return [0.0, 0.0, pr, pr]
         return [0.0, pr]
+
+    # ------------------------------------------------------------- model switch
+    def continue_from(self, s: FullRangeState, src: "FullRangeEngine",
+                      inp: EngineInputs) -> FullRangeState:
+        """This engine's state continuing the state s of src, the other model of the same engine
+        (capabilities.model_switch): the same speeds, metal temperature, fuel, flame and starter;
+        the outputs blended from src's last ones. May raise (RuntimeError, ValueError...) where
+        this model cannot be balanced there."""
+        o = s.last_out
+        if s.regime != FULL:         # below idle: the same speeds, flame, starter; this gas path
+            return s._replace(full=None, x=tuple(self._low_x_from(s, inp)),
+                              blend=(), blend_from=(o.thrust_lbf, o.egt_degR))
+        n1, n2 = src.ad.speeds(s.full)
+        carry = s._replace(n1_rpm=n1, n2_rpm=n2, tm_burner_degR=src.ad.metal(s.full),
+                           wf_pph=o.wf_pph, p3_psia=o.p3_psia, n1dot_rpm_s=o.n1dot_rpm_s,
+                           n2dot_rpm_s=o.n2dot_rpm_s)
+        fs = self.ad.full_state(self, inp, carry)
+        return s._replace(full=fs, blend=(), blend_from=(o.thrust_lbf, o.egt_degR))
 
     # ------------------------------------------------------------- step
     def step(self, s: FullRangeState, inp: EngineInputs, dt_s: float):
         if s.regime == FULL:
             # the running engine's own state carries speeds, metal temperature and fuel; the
             # wrapper's copies are brought up to date only when it hands down (_to_low)
-            if self._transitions_full(s, inp):
-                return self._low_step(self._to_low(s, inp), inp, dt_s)
+            n2_down = self._n2_down_rpm if self._n2_down_rpm is not None else \
+                self.data.handover.down_frac_of_idle * self.ad.idle_n2_rpm(self, inp)
+            ph = transitions(self._limits, s, inp, self.ad.n2(s.full), n2_down, 0.0, 0.0, dt_s)
+            if ph is not RUNNING:
+                return self._low_step(self._to_low(s, inp, ph), inp, dt_s)
             fs, out = self.full.step(s.full, inp, dt_s)
             if s.blend or s.blend_from:
                 blend, out = self._blend(s, out, dt_s)
@@ -262,28 +271,21 @@ class FullRangeEngine:
             return tuple.__new__(FullRangeState, (FULL, fs) + s[2:-1] + (out,)), out
         return self._low_step(s, inp, dt_s)
 
-    def _transitions_full(self, s: FullRangeState, inp: EngineInputs) -> bool:
-        """Whether the running engine leaves the full model this step (fuel cut off, or below the
-        speed the full model is used at)."""
-        if inp.cutoff:
-            return True
-        n2_down = self._n2_down_rpm if self._n2_down_rpm is not None else \
-            self.data.handover.down_frac_of_idle * self.ad.idle_n2_rpm(self, inp)
-        return self.ad.n2(s.full) < n2_down
-
-    def _to_low(self, s: FullRangeState, inp: EngineInputs) -> FullRangeState:
+    def _to_low(self, s: FullRangeState, inp: EngineInputs, ph) -> FullRangeState:
         """The low-speed regime's state from the running engine's: the same speeds, their rates,
-        metal temperature and heat flux; the gas-path unknowns from its last flows."""
+        metal temperature and heat flux; the gas-path unknowns from its last flows; flame and
+        starter as the transitions (ph) leave them."""
         out = s.last_out
         fs = s.full
         n1, n2 = self.ad.speeds(fs)
         return s._replace(regime=LOW, full=None, x=tuple(self.ad.x_from_full(self, out, inp)),
                           n1_rpm=n1, n2_rpm=n2, n1dot_rpm_s=self.ad.n1dot(out),
                           n2dot_rpm_s=self.ad.n2dot(out), tm_burner_degR=self.ad.metal(fs),
-                          qpc_btu_s=getattr(fs, "qpc_btu_s", 0.0), lit=not inp.cutoff, starter_engaged=False,
-                          cutout_latched=bool(inp.starter), ignite_s=0.0, wf_pph=out.wf_pph,
-                          p3_psia=out.p3_psia, w36_lbm_s=self.ad.w36(self, out, inp),
-                          theta_rel=1.0, blend=(), blend_from=(out.thrust_lbf, out.egt_degR))
+                          qpc_btu_s=self.ad.qpc(fs), lit=ph.lit,
+                          starter_engaged=ph.starter_engaged, cutout_latched=ph.cutout_latched,
+                          ignite_s=ph.ignite_s, wf_pph=out.wf_pph, p3_psia=out.p3_psia,
+                          w36_lbm_s=self.ad.w36(self, out, inp), theta_rel=1.0, blend=(),
+                          blend_from=(out.thrust_lbf, out.egt_degR))
 
     def _blend(self, s: FullRangeState, out, dt_s: float):
         """Outputs of the model now in use, with the difference to the other model's last outputs
@@ -307,15 +309,20 @@ class FullRangeEngine:
         n2 = max(0.0, s.n2_rpm + s.n2dot_rpm_s * dt_s)
         n1 = max(0.0, s.n1_rpm + s.n1dot_rpm_s * dt_s) if lp.turbofan else n2
         tm = s.tm_burner_degR + s.qpc_btu_s * dt_s / lp.burner.metal_capacity_btu_degR
-        wf = self._start_fuel(s, inp, n2)
-        engaged, latched, lit, ignite_s = self._transitions(s, inp, n2, wf, dt_s)
-        supply = d.starter.normal_supply_psia if inp.start_air_psia is None else inp.start_air_psia
+        n_idle = self.ad.idle_n2_rpm(self, inp)
+        wf = self._start_fuel(s, inp, n2, n_idle)
+        ph = transitions(self._limits, s, inp, n2, 0.0, d.handover.up_frac_of_idle * n_idle, wf,
+                         dt_s)
+        engaged, lit = ph.starter_engaged, ph.lit
+        sa = inp.supply.start_air_psia
+        supply = d.starter.normal_supply_psia if sa is None else sa
+        pamb = inp.flight.pamb_psia
         floor = lp.speed_floor_rpm
         st_pw = starter_power_btu_s(d.starter.stall_torque_lbf_ft * self.load_factor,
                                     d.starter.free_speed_pct / 100.0 * self.n2_design_rpm, supply,
-                                    d.starter.ref_supply_psia, inp.pamb_psia, n2, floor) \
+                                    d.starter.ref_supply_psia, pamb, n2, floor) \
             if engaged else 0.0
-        offtake = inp.offtake_hp * BTU_S_PER_HP * self._offtake_online(inp, n2)
+        offtake = inp.loads.offtake_hp * BTU_S_PER_HP * self._offtake_online(n2)
         n1e, n2e = max(n1, floor), max(n2, floor)
         args = (n1e, n2e, wf / S_PER_H, lit, tm, inp, offtake, st_pw)
         x, r, ok = self.low.solve(s.x, *args)
@@ -333,29 +340,28 @@ class FullRangeEngine:
             n1dot = 0.0
         if not lp.turbofan:
             n1dot = n2dot
-        phase = self._phase(LOW, lit, engaged, wf, inp, n2)
-        out = self.ad.outputs(self, r, inp, phase, n1, n2, n1dot, n2dot, wf, engaged, lit,
+        out = self.ad.outputs(self, r, inp, ph.phase, n1, n2, n1dot, n2dot, wf, engaged, lit,
                               not ok)
         new = s._replace(x=tuple(x), n1_rpm=n1, n2_rpm=n2, n1dot_rpm_s=n1dot, n2dot_rpm_s=n2dot,
                          tm_burner_degR=tm, qpc_btu_s=r.qpc, lit=lit, starter_engaged=engaged,
-                         cutout_latched=latched, ignite_s=ignite_s, wf_pph=wf, p3_psia=r.p3,
-                         w36_lbm_s=r.w36, theta_rel=r.theta_rel,
+                         cutout_latched=ph.cutout_latched, ignite_s=ph.ignite_s, wf_pph=wf,
+                         p3_psia=r.p3, w36_lbm_s=r.w36, theta_rel=r.theta_rel,
                          retry_s=max(0.0, s.retry_s - dt_s))
         blend, out = self._blend(s, out, dt_s)
         new = new._replace(blend=blend, blend_from=(), last_out=out)
-        if lit and not inp.cutoff and new.retry_s <= 0.0 \
-                and n2 >= d.handover.up_frac_of_idle * self.ad.idle_n2_rpm(self, inp):
+        if ph.regime == FULL:
             new = self._to_full(new, inp, out)
         return new, out
 
-    def low_x_from(self, s: FullRangeState, inp: EngineInputs):
+    def _low_x_from(self, s: FullRangeState, inp: EngineInputs):
         """This engine's low-speed unknowns for a low-speed state that may come from the other
         model of the same engine (a switch below idle): kept when they are this model's kind,
-        else the table model's start or the gas path's similarity guess."""
+        else the low model's own start or the gas path's similarity guess."""
         if len(s.x) == self.low.n_x:
             return s.x
-        if hasattr(self.low, "x_start"):             # the tables: efficiency, heat-soak flux
-            return (self.low.x_start()[0], s.qpc_btu_s)
+        x0 = self.low.x_start()
+        if x0 is not None:                       # the tables: efficiency, heat-soak flux
+            return (x0[0], s.qpc_btu_s)
         return self._fresh_guesses(s._replace(x=self._x_rest(inp)), inp, s.n1_rpm, s.n2_rpm)[1]
 
     def _fresh_guesses(self, s: FullRangeState, inp: EngineInputs, n1: float, n2: float):
@@ -364,7 +370,7 @@ class FullRangeEngine:
         a = self.anchor
         r1 = n1 / a["n1_idle_rpm"]
         r2 = n2 / a["n2_idle_rpm"]
-        pr = inp.p2_psia / inp.pamb_psia
+        pr = inp.flight.p2_psia / inp.flight.pamb_psia
         if self.low_params.turbofan:
             return ([r1, min(r1, r2), s.x[2], s.x[3]], [r1, min(r1, r2), pr, pr])
         return ([r2, s.x[1]], [r2, pr])
@@ -375,70 +381,31 @@ class FullRangeEngine:
         try:
             fs = self.ad.full_state(self, inp, s)
         except (RuntimeError, ValueError, ZeroDivisionError, OverflowError):
-            return s._replace(retry_s=2.0)       # not balanced here yet: stay low, try again later
+            return s._replace(retry_s=RETRY_HANDUP_S)   # not balanced here yet: stay low
         return s._replace(regime=FULL, full=fs, blend=(),
                           blend_from=(out.thrust_lbf, out.egt_degR))
 
-    def _offtake_online(self, inp: EngineInputs, n2: float) -> float:
+    def _offtake_online(self, n2: float) -> float:
         lo, hi = self.data.shafts.offtake_online_pct_of_idle
         f = (100.0 * n2 / self.anchor["n2_idle_rpm"] - lo) / max(hi - lo, 1e-9)
         return 0.0 if f <= 0.0 else 1.0 if f >= 1.0 else f
 
-    def _start_fuel(self, s: FullRangeState, inp: EngineInputs, n2: float) -> float:
+    def _start_fuel(self, s: FullRangeState, inp: EngineInputs, n2: float,
+                    n_idle: float) -> float:
         """The EEC's start fuel below idle: Wf/P3 against corrected N2, limited by the idle
-        governor; nothing with the fuel lever at cutoff."""
-        if inp.cutoff:
+        governor (idle N2 n_idle); nothing when no fuel reaches the engine."""
+        if not inp.fuel_on:
             return 0.0
         f = self.data.start_fuel
-        th = inp.t2_degR / T_SL_DEGR
+        fl = inp.flight
+        th = fl.t2_degR / T_SL_DEGR
         n2c = 100.0 * n2 / self.n2_design_rpm / math.sqrt(th)
         wf = fct(n2c, f.ru_n2c0_pct, f.ru_dn2c_pct, f.ru_start) * s.p3_psia
-        n_idle = self.ad.idle_n2_rpm(self, inp)
-        gov = self.anchor["wf_idle_pph"] * (inp.p2_psia / P_SL_PSIA) * math.sqrt(th) \
+        gov = self.anchor["wf_idle_pph"] * (fl.p2_psia / P_SL_PSIA) * math.sqrt(th) \
             * (1.0 + f.governor_gain * (n_idle - n2) / n_idle)
         if gov < wf:
             wf = gov
         return wf if wf > f.wf_min_pph else f.wf_min_pph
-
-    def _transitions(self, s: FullRangeState, inp: EngineInputs, n2: float, wf: float,
-                     dt_s: float):
-        """Starter engagement and cut-out, light-off and blow-out. Returns (starter engaged,
-        cut-out latched, lit, light-off timer)."""
-        d = self.data
-        latched = s.cutout_latched and bool(inp.starter)
-        engaged = bool(inp.starter) and not latched
-        if engaged and 100.0 * n2 / self.n2_design_rpm >= d.starter.cutout_pct:
-            engaged, latched = False, True        # the start valve closes by itself
-        b = d.burner
-        far = wf / S_PER_H / s.w36_lbm_s if s.w36_lbm_s > 1e-6 else (math.inf if wf > 0 else 0.0)
-        lit, ignite_s = s.lit, s.ignite_s
-        if lit:
-            if wf <= 0.0 or far < b.far_blowout_lean or far > b.far_blowout_rich \
-                    or s.theta_rel < b.theta_blowout_min:
-                lit, ignite_s = False, 0.0
-        elif inp.ignition and wf > 0.0 and b.far_lightoff_lean <= far <= b.far_lightoff_rich \
-                and s.theta_rel >= b.theta_lightoff_min:
-            ignite_s += dt_s
-            if ignite_s >= b.lightoff_delay_s:
-                lit = True
-        else:
-            ignite_s = 0.0
-        return engaged, latched, lit, ignite_s
-
-    @staticmethod
-    def _phase(regime: int, lit: bool, engaged: bool, wf: float, inp: EngineInputs,
-               n2: float) -> str:
-        if regime == FULL:
-            return "run"
-        if lit:
-            return "start"
-        if wf > 0.0 and inp.ignition:
-            return "lightoff"
-        if engaged:
-            return "crank"
-        if inp.p2_psia / inp.pamb_psia > RAM_RATIO_WINDMILL:
-            return "windmill"
-        return "off" if n2 < 1e-6 else "rundown"
 
 
 # ------------------------------------------------------------------------------------ adapters
@@ -458,6 +425,18 @@ class GexxAdapter:
     """What the full-range engine needs to know about the GEXX model."""
 
     @staticmethod
+    def flow_factor(full):
+        return full.p.scaling.flow_factor
+
+    @staticmethod
+    def mass_factor(full):
+        return full.p.scaling.mass_factor
+
+    @staticmethod
+    def qpc(s):
+        return s.qpc_btu_s
+
+    @staticmethod
     def design_speeds(full):
         return full.p.design_speed_rpm, full.p.design_speed_rpm
 
@@ -467,7 +446,7 @@ class GexxAdapter:
         gas = p.gas
         k = p.scaling.flow_factor
         p2 = P_SL_PSIA * p.inlet_recovery
-        inp = EngineInputs(p.ranges.pla_min, p2, T_SL_DEGR, P_SL_PSIA, 0.0)
+        inp = engine_inputs(p.ranges.pla_min, p2, T_SL_DEGR, P_SL_PSIA)
         s, o = full.initial_state(inp)
         n, w2, t2 = o.n_rpm, o.w2_lbm_s, T_SL_DEGR
         p3, t3 = o.p3_psia, o.t3_degR
@@ -526,7 +505,7 @@ class GexxAdapter:
     @staticmethod
     def idle_n2_rpm(eng, inp: EngineInputs) -> float:
         p = eng.full.p
-        return p.ranges.pla_min * math.sqrt(inp.t2_degR) / p.corrected_speed_gain
+        return p.ranges.pla_min * math.sqrt(inp.flight.t2_degR) / p.corrected_speed_gain
 
     @staticmethod
     def speeds(s):
@@ -550,24 +529,25 @@ class GexxAdapter:
     def w36(eng, out, inp):
         p = eng.full.p
         return out.w2_lbm_s * (1.0 - p.cool_chargeable_frac - p.cool_nonchargeable_frac
-                               - inp.bleed_frac)
+                               - inp.loads.bleed_frac)
 
     @staticmethod
     def x_from_full(eng, out, inp):
         lp = eng.low_params
-        return [out.w2_lbm_s / lp.w2_ref, out.p5_psia / (inp.pamb_psia if inp else P_SL_PSIA)]
+        return [out.w2_lbm_s / lp.w2_ref,
+                out.p5_psia / (inp.flight.pamb_psia if inp else P_SL_PSIA)]
 
     @staticmethod
     def full_state(eng, inp: EngineInputs, s: FullRangeState):
         full = eng.full
         lo = full.p.ranges.pla_min
-        fs, _ = full.initial_state(replace(inp, lever=lo))
+        fs, _ = full.initial_state(with_lever(inp, lo))
         c = full.p.control
         wf = min(max(s.wf_pph, c.fuel_min_pph), c.fuel_max_pph)
         # the control measures what the engine has now (P3/P2, speed rate), not the idle values
         return fs._replace(n_rpm=s.n2_rpm, ndot_rpm_s=s.n2dot_rpm_s,
                            tm_burner_degR=s.tm_burner_degR, qpc_btu_s=s.qpc_btu_s, wf_pph=wf,
-                           p3q2=s.p3_psia / inp.p2_psia)
+                           p3q2=s.p3_psia / inp.flight.p2_psia)
 
     @staticmethod
     def offset(out, d_thrust, d_egt):
@@ -575,17 +555,17 @@ class GexxAdapter:
 
     @staticmethod
     def outputs(eng, r, inp, phase, n1, n2, n1dot, n2dot, wf_pph, engaged, lit, off_map):
-        from .turbojet import GexxOutputs
         p = eng.full.p
-        pnrm = n2 * p.corrected_speed_gain / math.sqrt(inp.t2_degR)
+        pnrm = n2 * p.corrected_speed_gain / math.sqrt(inp.flight.t2_degR)
         fg = r.fg_core
         return GexxOutputs(
-            lever=inp.lever, phase=phase, n_rpm=n2, n_pct=100.0 * n2 / p.design_speed_rpm,
-            ndot_rpm_s=n2dot, pnrm_pct=pnrm, p3q2=r.p3 / inp.p2_psia, wf_pph=wf_pph,
+            lever=inp.command.lever, phase=phase, n_rpm=n2,
+            n_pct=100.0 * n2 / p.design_speed_rpm, ndot_rpm_s=n2dot, pnrm_pct=pnrm,
+            p3q2=r.p3 / inp.flight.p2_psia, wf_pph=wf_pph,
             a8_in2=eng.anchor["a8_in2"], vsv_deg=p.compressor.vsv.nominal_deg(pnrm),
             w2_lbm_s=r.w2, p3_psia=r.p3, t3_degR=r.t3, t4_degR=r.t4, t41_degR=r.t41,
             p5_psia=r.p5, t5_degR=r.t5, w5_lbm_s=r.w_core, p7_psia=r.p7, t7_degR=r.t5,
-            w7_lbm_s=r.w_core, bleed_lbm_s=inp.bleed_frac * r.w2, pw_turbine_btu_s=r.pw_hpt,
+            w7_lbm_s=r.w_core, bleed_lbm_s=inp.loads.bleed_frac * r.w2, pw_turbine_btu_s=r.pw_hpt,
             pw_compressor_btu_s=r.pw_hpc, pw_accessory_btu_s=0.0, thrust_gross_lbf=fg,
             ram_drag_lbf=r.ram_drag, thrust_lbf=fg - r.ram_drag, off_map=off_map,
             starter_engaged=engaged, lit=lit)
@@ -593,6 +573,16 @@ class GexxAdapter:
 
 class TurbofanAdapter:
     """What the full-range engine needs to know about the turbofan model."""
+
+    @staticmethod
+    def flow_factor(full):
+        return 1.0              # sized from its own design data, never flow-scaled
+
+    mass_factor = flow_factor
+
+    @staticmethod
+    def qpc(s):
+        return s.qpc_btu_s
 
     @staticmethod
     def design_speeds(full):
@@ -603,7 +593,7 @@ class TurbofanAdapter:
         p = full.p
         gas = p.gas
         p2 = P_SL_PSIA * p.inlet_recovery
-        inp = EngineInputs(0.0, p2, T_SL_DEGR, P_SL_PSIA, 0.0)
+        inp = engine_inputs(0.0, p2, T_SL_DEGR, P_SL_PSIA)
         s, o = full.initial_state(inp)
         st: dict = {}
         full.evaluate(s.x, s.n1_rpm, s.n2_rpm, s.wf_pph, s.tm_burner_degR, s.hl_hpt, s.hl_lpt,
@@ -704,12 +694,12 @@ class TurbofanAdapter:
     def w36(eng, out, inp):
         p = eng.full.p
         w21 = out.w2_lbm_s / (1.0 + out.bpr)
-        return w21 * (1.0 - p.hpt_cooling_frac - p.lpt_cooling_frac - inp.bleed_frac)
+        return w21 * (1.0 - p.hpt_cooling_frac - p.lpt_cooling_frac - inp.loads.bleed_frac)
 
     @staticmethod
     def x_from_full(eng, out, inp):
         lp = eng.low_params
-        pamb = inp.pamb_psia if inp else P_SL_PSIA
+        pamb = inp.flight.pamb_psia if inp else P_SL_PSIA
         w21 = out.w2_lbm_s / (1.0 + out.bpr)
         p4 = out.p3_psia * (1.0 - eng.full.p.burner_dp)
         return [out.w2_lbm_s / lp.w2_ref, w21 / lp.w21_ref, p4 / out.hpt_pr / pamb,
@@ -734,19 +724,20 @@ class TurbofanAdapter:
 
     @staticmethod
     def outputs(eng, r, inp, phase, n1, n2, n1dot, n2dot, wf_pph, engaged, lit, off_map):
-        from .turbofan import TurbofanOutputs
         p = eng.full.p
-        v = inp.v0_ft_s / 32.174
+        v = inp.flight.v0_ft_s / G_LBM_FT_PER_LBF_S2
         f_core = r.fg_core - r.w21 * v
         f_byp = r.fg_bypass - r.w13 * v
         nan = math.nan
         return TurbofanOutputs(
-            inp.lever, phase, n1, n2, 100.0 * n1 / p.n1_design_rpm, 100.0 * n2 / p.n2_design_rpm,
+            inp.command.lever, phase, n1, n2, 100.0 * n1 / p.n1_design_rpm,
+            100.0 * n2 / p.n2_design_rpm,
             n1dot, n2dot, wf_pph, r.w2, r.w13 / r.w21 if r.w21 > 1e-9 else nan,
-            r.p3 / inp.p2_psia, r.p3, r.t3, r.t4, r.t41, r.t45, r.t5, r.p5, f_core, f_byp,
-            f_core + f_byp, r.ram_drag, inp.bleed_frac * r.w21, r.w_core, r.w13, r.pw_fan,
+            r.p3 / inp.flight.p2_psia, r.p3, r.t3, r.t4, r.t41, r.t45, r.t5, r.p5, f_core, f_byp,
+            f_core + f_byp, r.ram_drag, inp.loads.bleed_frac * r.w21, r.w_core, r.w13, r.pw_fan,
             r.pw_booster, r.pw_hpc, r.pw_hpt, r.pw_lpt, 0.0, 0.0, 0.0,
-            r.p13 / inp.p2_psia, nan, r.p4 / r.p45 if r.p45 > 0 else nan, nan, 0.0, 0, off_map,
+            r.p13 / inp.flight.p2_psia, nan, r.p4 / r.p45 if r.p45 > 0 else nan, nan, 0.0, 0,
+            off_map,
             0.0, engaged, lit)
 
 
@@ -755,67 +746,3 @@ def wrap(full, folder: Path):
     turbofan = full.kind == "turbofan"
     data = load_lowspeed(folder / "lowspeed.toml", turbofan)
     return FullRangeEngine(full, data, TurbofanAdapter if turbofan else GexxAdapter)
-
-
-class TFAdapter(TurbofanAdapter):
-    """The transfer-function model of a turbofan (plugin/tf/model.py) above idle; below idle
-    torque integration on tables generated from its aerothermo engine's low-speed model
-    (plugin/tf/subidle_tables.py), with that model's parameters (inertias, loads, burner) anchored
-    on the aerothermo engine's ground idle."""
-
-    @staticmethod
-    def anchor(full, data: LowSpeedData, mf: float):
-        return TurbofanAdapter.anchor(full.at, data, mf)
-
-    @staticmethod
-    def speeds(s):
-        o = s.last_out
-        return o.n1_rpm, o.n2_rpm
-
-    @staticmethod
-    def n2(s):
-        return s.last_out.n2_rpm
-
-    @staticmethod
-    def metal(s):
-        return s.last_out.tm_burner_degR
-
-    @staticmethod
-    def w36(eng, out, inp):
-        """Burner flow scaled from idle's by P3 (the core's flow function is nearly fixed)."""
-        a = eng.anchor["out"]
-        return eng.anchor["w36"] * out.p3_psia / a.p3_psia
-
-    @staticmethod
-    def x_from_full(eng, out, inp):
-        """Gas-path starting point by similarity with the anchor (flows with the speeds)."""
-        a = eng.anchor
-        r1, r2 = out.n1_rpm / a["n1_idle_rpm"], out.n2_rpm / a["n2_idle_rpm"]
-        pr = (inp.p2_psia / inp.pamb_psia) if inp else 1.0
-        return [r1, min(r1, r2), pr, pr]
-
-    @staticmethod
-    def full_state(eng, inp: EngineInputs, s: FullRangeState):
-        tf = eng.full
-        th = inp.t2_degR / T_SL_DEGR
-        c = tf.p.control
-        wf = min(max(s.wf_pph, c.wf_min_pph), c.wf_max_pph)
-        rth = math.sqrt(th)
-        fs, _ = tf.state_at(replace(inp, lever=0.0), wf,
-                            n1c=100.0 * s.n1_rpm / tf.p.n1_design_rpm / rth,
-                            n2c=100.0 * s.n2_rpm / tf.p.n2_design_rpm / rth,
-                            tmc=s.tm_burner_degR / th)
-        return fs._replace(ctrl_ru=wf / s.p3_psia, p3_psia=s.p3_psia,
-                           egt_degR=s.last_out.egt_degR)
-
-    @staticmethod
-    def outputs(eng, r, inp, phase, n1, n2, n1dot, n2dot, wf_pph, engaged, lit, off_map):
-        from ..tf.model import TFOutputs
-        p = eng.full.p
-        v = inp.v0_ft_s / 32.174
-        f_core = r.fg_core - r.w21 * v
-        f_byp = r.fg_bypass - r.w13 * v
-        return TFOutputs(inp.lever, phase, n1, n2, 100.0 * n1 / p.n1_design_rpm,
-                         100.0 * n2 / p.n2_design_rpm, n1dot, n2dot, wf_pph, r.p3, r.t45,
-                         f_core, f_byp, f_core + f_byp, math.nan, off_map, engaged, lit,
-                         r.p3 / inp.p2_psia)

@@ -27,6 +27,10 @@ Extension method (engines/README.md, "Low-speed characteristics"):
   P3^1.75 exp(T3/300) / W), eta = 1 - (1 - eta_ref)^(theta/theta_ref); heat soak of Eq. 3.
 - Shafts: torque balance (speed never below zero), friction torque, accessory and pump loads,
   starter torque on the HP spool.
+- Health (the inputs' Health record): flow scalars divide the characteristics' reference flows
+  (compressors, turbines, nozzle areas); efficiency scalars multiply the ideal rise of a compressor
+  and the work of a turbine where they do work, and divide them where the blade row is a loss
+  (locked rotor, windage); the burner's multiplies the combustion efficiency.
 
 The gas path is quasi-steady: the flows and pressures of each step are solved by Newton on the
 flow-continuity residuals (two for a turbojet, four for a turbofan), from the last step's solution.
@@ -39,7 +43,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from ..units import (G_LBM_FT_PER_LBF_S2, J_FT_LBF_PER_BTU, P_SL_PSIA, R_AIR_FT_LBF_PER_LBM_DEGR,
-                     RPM_DOT_PER_BTU_S, S_PER_H, T_SL_DEGR)
+                     RPM_DOT_PER_BTU_S, T_SL_DEGR)
 from .nozzle import convergent_gross_thrust
 
 R_BTU = R_AIR_FT_LBF_PER_LBM_DEGR / J_FT_LBF_PER_BTU
@@ -76,10 +80,10 @@ class CompressorChar:
         return CompressorChar(w * math.sqrt(th) / de, n / math.sqrt(th), dtau, dtau_i / dtau,
                               euler_slope, loss_curvature, cp)
 
-    def evaluate(self, w, n, p_in, t_in):
-        """(P out, T out, power absorbed Btu/s)."""
+    def evaluate(self, w, n, p_in, t_in, flow=1.0, eff=1.0):
+        """(P out, T out, power absorbed Btu/s); flow, eff: the component's health."""
         th = t_in / T_SL_DEGR
-        om = w * math.sqrt(th) / (p_in / P_SL_PSIA) / self.wc_ref
+        om = w * math.sqrt(th) / (p_in / P_SL_PSIA) / (self.wc_ref * flow)
         nu = n / math.sqrt(th) / self.nc_ref
         b = self.euler_slope
         lam = (1.0 + b) * nu * nu - b * om * nu
@@ -88,7 +92,10 @@ class CompressorChar:
         dtau = self.dtau_ref * lam
         if dtau < -0.5:
             dtau = -0.5          # far off the characteristics (a trial point): temperatures stay
-        tau_i = 1.0 + self.dtau_ref * (lam - loss)      # positive, the balance rejects the point
+        ideal = lam - loss                              # positive, the balance rejects the point
+        if eff != 1.0:
+            ideal = ideal * eff if ideal > 0.0 else ideal / eff
+        tau_i = 1.0 + self.dtau_ref * ideal
         if tau_i < 0.2:
             tau_i = 0.2
         return p_in * tau_i ** (1.0 / _gr(self.cp)), t_in * (1.0 + dtau), w * self.cp * t_in * dtau
@@ -110,16 +117,18 @@ class TurbineChar:
         return TurbineChar(w * math.sqrt(t_in) / q, n / math.sqrt(t_in), s,
                            (1.0 - t_out / t_in) / s, cp)
 
-    def flow_residual(self, w, t_in, p_in, p_out, p_ref):
-        q = w * math.sqrt(t_in) / self.k_flow
+    def flow_residual(self, w, t_in, p_in, p_out, p_ref, flow=1.0):
+        q = w * math.sqrt(t_in) / (self.k_flow * flow)
         return (q * abs(q) + LAMINAR * p_ref * q - (p_in * p_in - p_out * p_out)) / (p_ref * p_ref)
 
-    def work(self, w, n, t_in, p_in, p_out):
-        """(T out, power delivered Btu/s)."""
+    def work(self, w, n, t_in, p_in, p_out, eff=1.0):
+        """(T out, power delivered Btu/s); eff: the turbine's health."""
         pr = p_out / p_in
         s = 1.0 - pr ** _gr(self.cp) if pr < 1.0 else 0.0
         u = n / math.sqrt(t_in) / self.nc_ref
         frac = self.eta_ref * (2.0 * u * math.sqrt(s * self.s_ref) - u * u * self.s_ref)
+        if eff != 1.0:
+            frac = frac * eff if frac > 0.0 else frac / eff
         return t_in * (1.0 - frac), w * self.cp * t_in * frac
 
 
@@ -136,8 +145,8 @@ class NozzleChar:
             return NozzleChar(q / math.sqrt(p * p - pamb * pamb), thrust_coeff, gamma)
         return NozzleChar(q / (p * math.sqrt(1.0 - CHOKE_RATIO ** 2)), thrust_coeff, gamma)
 
-    def flow_residual(self, w, t, p, pamb):
-        q = w * math.sqrt(t) / self.k_flow
+    def flow_residual(self, w, t, p, pamb, area=1.0):
+        q = w * math.sqrt(t) / (self.k_flow * area)
         p_unch = math.sqrt(pamb * pamb + q * abs(q) + LAMINAR * pamb * q) \
             if pamb * pamb + q * abs(q) + LAMINAR * pamb * q > 0.0 else 0.0
         p_need = max(p_unch, q / math.sqrt(1.0 - CHOKE_RATIO ** 2))
@@ -248,6 +257,11 @@ class SubIdleModel:
         self.p = p
         self.n_x = 4 if p.turbofan else 2
 
+    @staticmethod
+    def x_start():
+        """No fixed starting point: the wrapper's similarity guess (fullrange)."""
+        return None
+
     def gas_path(self, x, n1, n2, wf_lbm_s, lit, tm, inp, offtake_btu_s, starter_btu_s,
                  eta_fixed=None):
         """Residuals and results at unknowns x (flows relative to the anchor, pressures over
@@ -255,7 +269,9 @@ class SubIdleModel:
         With tm None there is no heat soak; eta_fixed, when given, replaces the burner's
         loading-dependent combustion efficiency (the TF generator's similarity tables)."""
         p = self.p
-        p2, t2, pamb = inp.p2_psia, inp.t2_degR, inp.pamb_psia
+        fl = inp.flight
+        p2, t2, pamb = fl.p2_psia, fl.t2_degR, fl.pamb_psia
+        hl = inp.health
         if p.inlet_recovery < 1.0:
             # the input P2 carries the running engine's inlet loss; below idle flow the loss
             # falls with the flow squared and vanishes at rest (P2 is then the free-stream total)
@@ -265,19 +281,20 @@ class SubIdleModel:
             w2 = x[0] * p.w2_ref
             w21 = x[1] * p.w21_ref
             w13 = w2 - w21
-            p13, t13, pw_b = p.fan_bypass.evaluate(w2, n1, p2, t2)
-            p21, t21, pw_h = p.fan_hub.evaluate(w2, n1, p2, t2)
+            p13, t13, pw_b = p.fan_bypass.evaluate(w2, n1, p2, t2, hl.fan_flow, hl.fan_eff)
+            p21, t21, pw_h = p.fan_hub.evaluate(w2, n1, p2, t2, hl.fan_flow, hl.fan_eff)
             pw_fan = pw_b * w13 / w2 + pw_h * w21 / w2 if w2 != 0.0 else 0.0
             p24 = _duct(p.k_hub_duct, w21, t21, p21)
-            p25, t25, pw_boost = p.booster.evaluate(w21, n1, p24, t21)
+            p25, t25, pw_boost = p.booster.evaluate(w21, n1, p24, t21, hl.booster_flow,
+                                                    hl.booster_eff)
             p26 = _duct(p.k_booster_duct, w21, t25, p25)
-            p3, t3, pw_hpc = p.hpc.evaluate(w21, n2, p26, t25)
+            p3, t3, pw_hpc = p.hpc.evaluate(w21, n2, p26, t25, hl.hpc_flow, hl.hpc_eff)
         else:
             w2 = w21 = x[0] * p.w2_ref
             w13 = p13 = t13 = pw_fan = pw_boost = 0.0
-            p3, t3, pw_hpc = p.hpc.evaluate(w21, n2, p2, t2)
+            p3, t3, pw_hpc = p.hpc.evaluate(w21, n2, p2, t2, hl.hpc_flow, hl.hpc_eff)
         w3 = w21
-        bleed = inp.bleed_frac * w3
+        bleed = inp.loads.bleed_frac * w3
         wc1 = p.cool1_frac * w3
         wc2 = p.cool2_frac * w3
         w36 = w3 - bleed - wc1 - wc2
@@ -286,7 +303,8 @@ class SubIdleModel:
         far = wf_lbm_s / w36 if w36 > 1e-9 else 0.0
         p3s = p3 if p3 > 1e-3 else 1e-3
         theta_rel = b.theta(p3s, t3, w36) / b.theta_ref
-        eta_b = (b.efficiency(p3s, t3, w36) if eta_fixed is None else eta_fixed) if lit else 0.0
+        eta_b = (b.efficiency(p3s, t3, w36) if eta_fixed is None else eta_fixed) \
+            * hl.burner_eff if lit else 0.0
         burnt = wf_lbm_s if wf_lbm_s < FAR_STOICH * w36 else max(FAR_STOICH * w36, 0.0)
         t4a = t3 + (burnt * eta_b * b.heat_btu_lbm / (w4 * b.cp) if w4 > 1e-9 else 0.0)
         t_mean = 0.5 * (t3 + t4a)
@@ -303,29 +321,29 @@ class SubIdleModel:
             p5 = x[3] * pamb
         else:
             p45 = p5 = x[1] * pamb
-        r_hpt = p.hpt.flow_residual(w41, t41, p4, p45, pref)
-        t45p, pw_hpt = p.hpt.work(w41, n2, t41, p4, p45)
+        r_hpt = p.hpt.flow_residual(w41, t41, p4, p45, pref, hl.hpt_flow)
+        t45p, pw_hpt = p.hpt.work(w41, n2, t41, p4, p45, hl.hpt_eff)
         w45 = w41 + wc2
         t45 = (w41 * p.hpt.cp * t45p + wc2 * cp_c * t3) / (w41 * p.hpt.cp + wc2 * cp_c) \
             if w45 > 1e-9 else t3
         if p.turbofan:
             p48 = _duct(p.k_interturbine_duct, w45, t45, p45)
-            r_lpt = p.lpt.flow_residual(w45, t45, p48, p5, pref)
-            t5, pw_lpt = p.lpt.work(w45, n1, t45, p48, p5)
+            r_lpt = p.lpt.flow_residual(w45, t45, p48, p5, pref, hl.lpt_flow)
+            t5, pw_lpt = p.lpt.work(w45, n1, t45, p48, p5, hl.lpt_eff)
         else:
             t5, pw_lpt = t45, 0.0
         p7 = _duct(p.k_exhaust_duct, w45, t5, p5)
-        r_core = p.core_nozzle.flow_residual(w45, t5, p7, pamb)
+        r_core = p.core_nozzle.flow_residual(w45, t5, p7, pamb, hl.core_nozzle_area)
         if p.turbofan:
             p17 = _duct(p.k_bypass_duct, w13, t13, p13)
-            r_byp = p.bypass_nozzle.flow_residual(w13, t13, p17, pamb)
+            r_byp = p.bypass_nozzle.flow_residual(w13, t13, p17, pamb, hl.bypass_nozzle_area)
             res = (r_hpt, r_lpt, r_core, r_byp)
             fg_b = p.bypass_nozzle.gross_thrust(w13, t13, p17, pamb)
         else:
             res = (r_hpt, r_core)
             fg_b = 0.0
         fg_c = p.core_nozzle.gross_thrust(w45, t5, p7, pamb)
-        ram = w2 * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
+        ram = w2 * fl.v0_ft_s / G_LBM_FT_PER_LBF_S2
         a2, a3 = p.lp_load
         c2, c3 = p.hp_load
         if p.turbofan:

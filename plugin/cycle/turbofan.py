@@ -22,7 +22,8 @@ from typing import NamedTuple
 import numpy as np
 
 from ..control.fadec import TurbofanControl
-from ..interfaces import EngineInputs, limit
+from ..interfaces import (NEW, Capabilities, EngineInputs, Health, Loads, engine_inputs,
+                          limit)
 from ..units import (BTU_S_PER_HP, G_LBM_FT_PER_LBF_S2, P_SL_PSIA, RPM_DOT_PER_BTU_S, S_PER_H,
                      T_SL_DEGR)
 from .gas import GasModel
@@ -203,7 +204,7 @@ class _Eval(NamedTuple):
 class TurbofanEngine:
     kind = "turbofan"
     spools = 2
-    takes_offtake = True
+    capabilities = Capabilities(offtake=True, balance_stats=True)
     extra_columns = ("bpr", "opr", "thrust_core_lbf", "thrust_bypass_lbf", "n1_rpm", "n2_rpm",
                      "n1dot_rpm_s", "n2dot_rpm_s", "w2_lbm_s", "p3_psia", "t3_degR", "t4_degR",
                      "t41_degR", "t45_degR", "t5_degR", "p5_psia", "ram_drag_lbf",
@@ -212,6 +213,10 @@ class TurbofanEngine:
 
     def __init__(self, params: TurbofanParams) -> None:
         self.p = params
+
+    @property
+    def running_model(self) -> "TurbofanEngine":
+        return self
 
     # ----------------------------------------------------------------- lever
     lever_range = (0.0, 1.0)                # the native lever is the throttle, 0..1
@@ -229,25 +234,24 @@ class TurbofanEngine:
     def clamp_inputs(self, inp: EngineInputs) -> tuple[EngineInputs, list[str]]:
         p = self.p
         p2_lo, p2_hi, t2_lo, t2_hi, pa_lo, pa_hi = p.input_ranges
-        if 0.0 <= inp.lever <= 1.0 and p2_lo <= inp.p2_psia <= p2_hi \
-                and t2_lo <= inp.t2_degR <= t2_hi and pa_lo <= inp.pamb_psia <= pa_hi \
-                and 0.0 <= inp.bleed_frac <= p.bleed_max_frac \
-                and 0.0 <= inp.offtake_hp <= p.offtake_max_hp:
+        f, c, ld = inp.flight, inp.command, inp.loads
+        if 0.0 <= c.lever <= 1.0 and p2_lo <= f.p2_psia <= p2_hi \
+                and t2_lo <= f.t2_degR <= t2_hi and pa_lo <= f.pamb_psia <= pa_hi \
+                and 0.0 <= ld.bleed_frac <= p.bleed_max_frac \
+                and 0.0 <= ld.offtake_hp <= p.offtake_max_hp:
             return inp, []                 # inside every range: as given (the per-frame path)
         msgs: list[str] = []
 
         def lim(name, v, lo, hi, unit=""):
             return limit(msgs, name, v, lo, hi, unit)
 
-        return EngineInputs(
-            lever=lim("throttle", inp.lever, 0.0, 1.0),
-            p2_psia=lim("p2", inp.p2_psia, p2_lo, p2_hi, " psia"),
-            t2_degR=lim("t2", inp.t2_degR, t2_lo, t2_hi, " degR"),
-            pamb_psia=lim("pamb", inp.pamb_psia, pa_lo, pa_hi, " psia"),
-            v0_ft_s=inp.v0_ft_s,
-            bleed_frac=lim("bleed", inp.bleed_frac, 0.0, p.bleed_max_frac),
-            offtake_hp=lim("offtake", inp.offtake_hp, 0.0, p.offtake_max_hp, " hp"),
-        ), msgs
+        lever = lim("throttle", c.lever, 0.0, 1.0)
+        flight = f._replace(p2_psia=lim("p2", f.p2_psia, p2_lo, p2_hi, " psia"),
+                            t2_degR=lim("t2", f.t2_degR, t2_lo, t2_hi, " degR"),
+                            pamb_psia=lim("pamb", f.pamb_psia, pa_lo, pa_hi, " psia"))
+        loads = Loads(lim("bleed", ld.bleed_frac, 0.0, p.bleed_max_frac),
+                      lim("offtake", ld.offtake_hp, 0.0, p.offtake_max_hp, " hp"))
+        return inp._replace(flight=flight, command=c._replace(lever=lever), loads=loads), msgs
 
     # ----------------------------------------------------------------- cycle
     def evaluate(self, x, n1: float, n2: float, wf_pph: float, tm: float, hl_h: float,
@@ -260,13 +264,25 @@ class TurbofanEngine:
         p = self.p
         gas = p.gas
         gh_f, bpr, gh_b, gh_c, pr_h, pr_l = x
-        p2, t2, pamb = inp.p2_psia, inp.t2_degR, inp.pamb_psia
+        fl = inp.flight
+        p2, t2, pamb = fl.p2_psia, fl.t2_degR, fl.pamb_psia
+        hl = inp.health
+        if hl is NEW:
+            fan_e = fan_w = bst_e = bst_w = hpc_e = hpc_w = hpt_e = hpt_w = lpt_e = lpt_w = \
+                burn_e = core_a = byp_a = 1.0
+        else:
+            fan_e, fan_w, bst_e, bst_w, hpc_e, hpc_w = (hl.fan_eff, hl.fan_flow, hl.booster_eff,
+                                                        hl.booster_flow, hl.hpc_eff, hl.hpc_flow)
+            hpt_e, hpt_w, lpt_e, lpt_w = hl.hpt_eff, hl.hpt_flow, hl.lpt_eff, hl.lpt_flow
+            burn_e, core_a, byp_a = hl.burner_eff, hl.core_nozzle_area, hl.bypass_nozzle_area
         off_map = False
         # fan
         th2 = t2 / T_SL_DEGR
         rni = p2 * (t2 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t2 * t2)
         n1_rel = 100.0 * n1 / p.n1_design_rpm
         pr_f, wc_f, eff_f = p.fan.evaluate(gh_f, n1_rel / math.sqrt(th2), 0.0, rni)
+        wc_f *= fan_w
+        eff_f *= fan_e
         w2 = wc_f * (p2 / P_SL_PSIA) / math.sqrt(th2)
         w13 = w2 * bpr / (1.0 + bpr)
         w21 = w2 - w13
@@ -281,6 +297,8 @@ class TurbofanEngine:
         nb = n1_rel * math.sqrt(p.t21_design_degR / t21)
         rni = p24 * (t21 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t21 * t21)
         pr_b, wc_b, eff_b = p.booster.evaluate(gh_b, nb, 0.0, rni)
+        wc_b *= bst_w
+        eff_b *= bst_e
         e_boost = (wc_b * (p24 / P_SL_PSIA) / math.sqrt(t21 / T_SL_DEGR) - w21) / p.w21_design
         t25, h25, dh_b = compress(gas, t21, h21, pr_b, eff_b)
         pw_boost = w21 * dh_b
@@ -290,20 +308,23 @@ class TurbofanEngine:
         nc = n2_rel * math.sqrt(p.t25_design_degR / t25)
         rni = p26 * (t25 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t25 * t25)
         pr_c, wc_c, eff_c = p.hpc.evaluate(gh_c, nc, 0.0, rni)
+        wc_c *= hpc_w
+        eff_c *= hpc_e
         e_hpc = (wc_c * (p26 / P_SL_PSIA) / math.sqrt(t25 / T_SL_DEGR) - w21) / p.w21_design
         t3, h3, dh_c = compress(gas, t25, h25, pr_c, eff_c)
         p3 = p26 * pr_c
         pw_hpc = w21 * dh_c
         # air system and burner with heat soak (Eq. 3)
         w3 = w21
-        bleed = inp.bleed_frac * w3
+        bleed = inp.loads.bleed_frac * w3
         wc1 = p.hpt_cooling_frac * w3
         wc2 = p.lpt_cooling_frac * w3
         w31 = w3 - bleed - wc1 - wc2
         wf = wf_pph / S_PER_H
         w4 = w31 + wf
         far4 = wf / w31
-        h4a = (w31 * h3 + wf * p.combustion_eff * p.fuel_lhv_btu_lbm) / w4
+        eta_b = p.combustion_eff * burn_e
+        h4a = (w31 * h3 + wf * eta_b * p.fuel_lhv_btu_lbm) / w4
         t4a = gas.t_products(h4a, far4, gas.t_from_hj_turbine_inlet)
         t_mean = 0.5 * (t3 + t4a)
         qpc = 0.0 if steady else p.soak_h_gain * w31 * (t_mean - tm)
@@ -316,6 +337,8 @@ class TurbofanEngine:
         far41 = wf / (w41 - wf)
         t41 = gas.t_products(h41, far41, gas.t_from_hj_turbine_inlet)
         ff_h, eff_h, hl_h_new, idx_h, om = p.hpt.evaluate(pr_h, n2, t41, hl_h, idx_h, steady)
+        ff_h *= hpt_w
+        eff_h *= hpt_e
         off_map = off_map or om
         e_hpt = (ff_h - w41 * math.sqrt(t41) / p4) / p.ff_hpt_design
         dh_h = eff_h * expand_ideal(gas, h41, t41, far41, pr_h)
@@ -328,6 +351,8 @@ class TurbofanEngine:
         p45 = p4 / pr_h
         p48 = p45 * (1.0 - p.hpt_lpt_duct_dp)
         ff_l, eff_l, hl_l_new, idx_l, om = p.lpt.evaluate(pr_l, n1, t45, hl_l, idx_l, steady)
+        ff_l *= lpt_w
+        eff_l *= lpt_e
         off_map = off_map or om
         e_lpt = (ff_l - w45 * math.sqrt(t45) / p48) / p.ff_lpt_design
         dh_l = eff_l * expand_ideal(gas, h45, t45, far45, pr_l)
@@ -338,14 +363,15 @@ class TurbofanEngine:
         # nozzles
         p7 = p5 * (1.0 - p.core_exhaust_dp)
         g7 = gas.gamma_of_h(h5)
-        w7 = p.core_area_in2 * convergent_flow(p7, t5, 1.0, pamb, g7)
+        w7 = p.core_area_in2 * core_a * convergent_flow(p7, t5, 1.0, pamb, g7)
         e_core = (w7 - w45) / p.w45_design
         p17 = p13 * (1.0 - p.bypass_duct_dp)
         g17 = gas.gamma_of_h(h13)
-        w17 = p.bypass_area_in2 * convergent_flow(p17, t13, 1.0, pamb, g17)
+        w17 = p.bypass_area_in2 * byp_a * convergent_flow(p17, t13, 1.0, pamb,
+                                                                           g17)
         e_byp = (w17 - w13) / p.w13_design
         # thrust: gross of each stream less its own ram drag
-        v0 = inp.v0_ft_s
+        v0 = fl.v0_ft_s
         fg_core = convergent_gross_thrust(w45, t5, p7, g7, pamb, p.core_thrust_coeff)
         fg_byp = convergent_gross_thrust(w13, t13, p17, g17, pamb, p.bypass_thrust_coeff)
         f_core = fg_core - w21 * v0 / G_LBM_FT_PER_LBF_S2
@@ -353,7 +379,7 @@ class TurbofanEngine:
         # shafts (Eq. 2)
         par_lp = p.lp_parasitic_btu_s * (n1 / p.n1_design_rpm) ** 2
         par_hp = p.hp_parasitic_btu_s * (n2 / p.n2_design_rpm) ** 2
-        offtake = inp.offtake_hp * BTU_S_PER_HP
+        offtake = inp.loads.offtake_hp * BTU_S_PER_HP
         n1dot = RPM_DOT_PER_BTU_S * (pw_lpt - pw_fan - pw_boost - par_lp) / (
             p.lp_inertia_slug_ft2 * n1)
         n2dot = RPM_DOT_PER_BTU_S * (pw_hpt - pw_hpc - offtake - par_hp) / (
@@ -362,12 +388,12 @@ class TurbofanEngine:
         # energy audit of the whole evaluation: what enters (air enthalpy, fuel heat released)
         # against what leaves (exhaust and bleed enthalpy, heat to metal, shaft losses and
         # offtake) and what the spools store (their power imbalance)
-        e_in = w2 * h2 + wf * p.combustion_eff * p.fuel_lhv_btu_lbm
+        e_in = w2 * h2 + wf * eta_b * p.fuel_lhv_btu_lbm
         e_out = (w45 * h5 + w13 * h13 + bleed * h3 + qpc + par_lp + par_hp + offtake
                  + (pw_lpt - pw_fan - pw_boost - par_lp) + (pw_hpt - pw_hpc - offtake - par_hp))
-        energy_error = (e_in - e_out) / (wf * p.combustion_eff * p.fuel_lhv_btu_lbm)
+        energy_error = (e_in - e_out) / (wf * eta_b * p.fuel_lhv_btu_lbm)
         out = TurbofanOutputs(
-            inp.lever, "run", n1, n2, n1_rel, n2_rel, n1dot, n2dot, wf_pph, w2, bpr,
+            inp.command.lever, "run", n1, n2, n1_rel, n2_rel, n1dot, n2dot, wf_pph, w2, bpr,
             p3 / p2, p3, t3, t4, t41, t45, t5, p5, f_core, f_byp, f_core + f_byp,
             w2 * v0 / G_LBM_FT_PER_LBF_S2, bleed, w7, w17, pw_fan, pw_boost, pw_hpc, pw_hpt,
             pw_lpt, offtake, par_lp, par_hp, pr_f, pr_c, pr_h, pr_l,
@@ -561,21 +587,26 @@ class TurbofanEngine:
         # continuation from the design point (sea-level static, take-off), where the solution is
         # known exactly, to the requested condition: each intermediate steady state is the next
         # one's starting point (a path in the operating condition, not a march in time)
-        d_inp = EngineInputs(1.0, P_SL_PSIA * p.inlet_recovery, T_SL_DEGR, P_SL_PSIA, 0.0,
-                             0.0, 0.0)
+        # (health too: from new to the engine's)
+        d_inp = engine_inputs(1.0, P_SL_PSIA * p.inlet_recovery, T_SL_DEGR, P_SL_PSIA, 0.0)
         z = list(p.x_design) + [p.n1_design_rpm, p.n2_design_rpm, p.wf_design_pph,
                                 p.hl_hpt_design, p.hl_lpt_design]
         if inp == d_inp:
             return self._state_at(z, inp)
         loop = "n1"
-        a_vec = (d_inp.lever, d_inp.p2_psia, d_inp.t2_degR, d_inp.pamb_psia, d_inp.v0_ft_s,
-                 d_inp.bleed_frac, d_inp.offtake_hp)
-        b_vec = (inp.lever, inp.p2_psia, inp.t2_degR, inp.pamb_psia, inp.v0_ft_s,
-                 inp.bleed_frac, inp.offtake_hp)
+        fl, ld = inp.flight, inp.loads
+        a_vec = (1.0, d_inp.flight.p2_psia, T_SL_DEGR, P_SL_PSIA, 0.0, 0.0, 0.0)
+        b_vec = (inp.command.lever, fl.p2_psia, fl.t2_degR, fl.pamb_psia, fl.v0_ft_s,
+                 ld.bleed_frac, ld.offtake_hp)
+        health = inp.health
         f, df = 0.0, 1.0 / 12.0
         while f < 1.0 - 1e-12:
             f_new = min(1.0, f + df)
-            mid = EngineInputs(*(a + f_new * (b - a) for a, b in zip(a_vec, b_vec)))
+            lev, p2, t2, pamb, v0, bleed, offtake = (a + f_new * (b - a)
+                                                     for a, b in zip(a_vec, b_vec))
+            h = health if health is NEW else Health(*(1.0 + f_new * (v - 1.0) for v in health))
+            mid = engine_inputs(lev, p2, t2, pamb, v0, fl.mach, bleed_frac=bleed,
+                                offtake_hp=offtake, health=h)
             try:
                 z, loop = self._steady_point(z, mid, loop, tol if f_new >= 1.0 else 1e-8)
             except RuntimeError:

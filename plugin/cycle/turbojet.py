@@ -18,8 +18,8 @@ from typing import NamedTuple
 import numpy as np
 
 from ..config import num, nums
-from ..control.gexx import GexxControl
-from ..interfaces import EngineInputs, limit
+from ..control.gexx import GexxControl, measured
+from ..interfaces import NEW, TRUE_SENSORS, Capabilities, EngineInputs, Loads, limit
 from ..tables import fct
 from ..units import G_LBM_FT_PER_LBF_S2, S_PER_H, T_SL_DEGR
 from .burner import Burner
@@ -186,7 +186,7 @@ class GexxEngine:
 
     kind = "gexx-turbojet"
     spools = 1
-    takes_offtake = False
+    capabilities = Capabilities(time0=True)
     extra_columns = ("pnrm_pct", "p3q2", "wf_pph", "a8_in2", "vsv_deg", "n_rpm", "ndot_rpm_s",
                      "p3_psia", "w2_lbm_s", "thrust_gross_lbf", "ram_drag_lbf", "t3_degR",
                      "t4_degR", "t41_degR", "t5_degR", "p5_psia", "t7_degR", "p7_psia",
@@ -194,6 +194,10 @@ class GexxEngine:
 
     def __init__(self, params: GexxParams) -> None:
         self.p = params
+
+    @property
+    def running_model(self) -> "GexxEngine":
+        return self
 
     # ----------------------------------------------------------------- lever
     @property
@@ -213,22 +217,28 @@ class GexxEngine:
         return (lever - lo) / (hi - lo)
 
     def clamp_inputs(self, inp: EngineInputs) -> tuple[EngineInputs, list[str]]:
-        """Inputs limited to the engine's ranges (A.1.3), with one message per limit hit."""
+        """Inputs limited to the engine's ranges (A.1.3), with one message per limit hit; the
+        same object when all are inside (the per-frame path). It takes no shaft offtake: any is
+        dropped."""
         r = self.p.ranges
+        f, c, ld = inp.flight, inp.command, inp.loads
+        if r.pla_min <= c.lever <= r.pla_max and r.p2_min_psia <= f.p2_psia <= r.p2_max_psia \
+                and r.t2_min_degR <= f.t2_degR <= r.t2_max_degR \
+                and r.pamb_min_psia <= f.pamb_psia <= r.pamb_max_psia \
+                and r.bleed_min_frac <= ld.bleed_frac <= r.bleed_max_frac and not ld.offtake_hp:
+            return inp, []
         msgs: list[str] = []
 
         def lim(name: str, v: float, lo: float, hi: float, unit: str) -> float:
             return limit(msgs, name, v, lo, hi, unit)
 
-        out = EngineInputs(
-            lever=lim("pla", inp.lever, r.pla_min, r.pla_max, ""),
-            p2_psia=lim("p2", inp.p2_psia, r.p2_min_psia, r.p2_max_psia, " psia"),
-            t2_degR=lim("t2", inp.t2_degR, r.t2_min_degR, r.t2_max_degR, " degR"),
-            pamb_psia=lim("pamb", inp.pamb_psia, r.pamb_min_psia, r.pamb_max_psia, " psia"),
-            v0_ft_s=inp.v0_ft_s,
-            bleed_frac=lim("bleed", inp.bleed_frac, r.bleed_min_frac, r.bleed_max_frac, ""),
-        )
-        return out, msgs
+        lever = lim("pla", c.lever, r.pla_min, r.pla_max, "")
+        flight = f._replace(
+            p2_psia=lim("p2", f.p2_psia, r.p2_min_psia, r.p2_max_psia, " psia"),
+            t2_degR=lim("t2", f.t2_degR, r.t2_min_degR, r.t2_max_degR, " degR"),
+            pamb_psia=lim("pamb", f.pamb_psia, r.pamb_min_psia, r.pamb_max_psia, " psia"))
+        loads = Loads(lim("bleed", ld.bleed_frac, r.bleed_min_frac, r.bleed_max_frac, ""), 0.0)
+        return inp._replace(flight=flight, command=c._replace(lever=lever), loads=loads), msgs
 
     # ----------------------------------------------------------------- step
     def step(self, s: GexxState, inp: EngineInputs, dt_s: float) -> tuple[GexxState, GexxOutputs]:
@@ -281,10 +291,16 @@ class GexxEngine:
     def _control(self, s: GexxState, inp: EngineInputs, ctrl_dt_s: float,
                  n_rpm: float) -> tuple[float, float, float]:
         """CNTRL over its sample period ctrl_dt_s at speed n_rpm; it measures P3/P2 and the speed
-        derivative of the last evaluation, as in the listing. Returns (fuel pph, A8, VSV)."""
+        derivative of the last evaluation, as in the listing, through its sensors (Sensed).
+        Returns (fuel pph, A8, VSV)."""
         p = self.p
-        pnrm = n_rpm * p.corrected_speed_gain / math.sqrt(inp.t2_degR)
-        wf, a8 = p.control.step(inp.lever, ctrl_dt_s, pnrm, n_rpm, s.ndot_rpm_s, s.p3q2,
+        f = inp.flight
+        t2, p3q2 = f.t2_degR, s.p3q2
+        if inp.sensed is not TRUE_SENSORS:
+            n_rpm, t2, p3q2 = measured(inp.sensed, n_rpm, t2, p3q2, f.p2_psia,
+                                       p.design_speed_rpm)
+        pnrm = n_rpm * p.corrected_speed_gain / math.sqrt(t2)
+        wf, a8 = p.control.step(inp.command.lever, ctrl_dt_s, pnrm, n_rpm, s.ndot_rpm_s, p3q2,
                                 s.wf_pph, s.a8_in2)
         return wf, a8, p.compressor.vsv.nominal_deg(pnrm)
 
@@ -301,13 +317,21 @@ class GexxEngine:
         gas = p.gas
         k = p.scaling.flow_factor
         loss_scale = 1.0 / (k * k)
-        p2, t2, pamb = inp.p2_psia, inp.t2_degR, inp.pamb_psia
+        fl = inp.flight
+        p2, t2, pamb = fl.p2_psia, fl.t2_degR, fl.pamb_psia
+        hl = inp.health
+        if hl is NEW:
+            c_flow = c_eff = b_eff = t_flow = t_eff = n_area = 1.0
+        else:
+            c_flow, c_eff, b_eff = hl.hpc_flow, hl.hpc_eff, hl.burner_eff
+            t_flow, t_eff, n_area = hl.hpt_flow, hl.hpt_eff, hl.core_nozzle_area
         rt2 = math.sqrt(t2)
         pnrm = xnh * p.corrected_speed_gain / rt2
         h2 = gas.h_air(t2)
         rni = p2 * (t2 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t2 * t2)
         # compressor
-        p3q2, w2rm, hrm2, _, _ = p.compressor.evaluate(s.gh_guess, pnrm, vsv_deg, rni, 1.0, 1.0)
+        p3q2, w2rm, hrm2, _, _ = p.compressor.evaluate(s.gh_guess, pnrm, vsv_deg, rni,
+                                                       c_flow, c_eff)
         w2r = p.map_flow_factor * w2rm
         dh3 = hrm2 * t2
         h3 = h2 + dh3
@@ -319,11 +343,12 @@ class GexxEngine:
         # compressor-discharge bleeds: cooling (fractions of W2) and customer bleed (of W3)
         wc_nch = p.cool_nonchargeable_frac * w2
         wc_ch = p.cool_chargeable_frac * w2
-        bleed = inp.bleed_frac * w3
+        bleed = inp.loads.bleed_frac * w3
         w36 = w3 - (wc_nch + wc_ch) - bleed
         # burner with heat soak
         wfc = wf_pph / S_PER_H
-        t4, p4, w4, far4, qpc = p.burner.evaluate(w36, wfc, t3, p3, tm, loss_scale)
+        t4, p4, w4, far4, qpc = p.burner.evaluate(w36, wfc, t3, p3, tm, loss_scale,
+                                                  b_eff)
         h4 = gas.h_products(t4, far4)
         p5 = s.p5q_guess * p2 * w2rm
         p5_turb = p5
@@ -339,9 +364,10 @@ class GexxEngine:
             idx = p.turbine.initial_indices(p4q5, xnh, t41, s.hl41r_guess)
         wrb41, hrm41, hl41rp, _, idx, off_map, _ = p.turbine.evaluate(
             p4q5, xnh, t41, s.hl41r_guess, idx)
+        wrb41 = wrb41 * t_flow
         ytff = (wrb41 - tff41) / wrb41
         yl41r = hl41rp - s.hl41r_guess
-        dh41 = hrm41 * t41
+        dh41 = hrm41 * t41 * t_eff
         h5p = h41 - dh41
         w5 = w41 + wc_nch
         h5 = (w41 * h5p + wc_nch * h3) / w5
@@ -365,15 +391,16 @@ class GexxEngine:
         n_sub = math.ceil(dt_s / p.volume.substep_max_s - 1e-9)   # 0 for dt_s = 0: no volume step
         cm, cce = p.volume.gains(dt_s / max(n_sub, 1), k)
         p5, w5, h7, p7, w7 = exhaust_substeps(cm, cce, n_sub, gas.gamma_of_h(h5), h5, p5, w5, t5,
-                                              duct, wfc, w7, h7, p7, a8_in2, pamb, noz, gas)
+                                              duct, wfc, w7, h7, p7, a8_in2 * n_area,
+                                              pamb, noz, gas)
         gh_next = s.gh_guess - p.turbine_gh_relax * ytff
         cmap = p.compressor
         if not cmap.gh_min <= gh_next <= cmap.gh_max:        # outside the map's use: hold it
             gh_next = cmap.gh_min if gh_next < cmap.gh_min else cmap.gh_max
             off_map = True
-        ram = w2 * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
+        ram = w2 * fl.v0_ft_s / G_LBM_FT_PER_LBF_S2
         out = GexxOutputs(
-            lever=inp.lever, phase="run", n_rpm=xnh, n_pct=100.0 * xnh / p.design_speed_rpm,
+            lever=inp.command.lever, phase="run", n_rpm=xnh, n_pct=100.0 * xnh / p.design_speed_rpm,
             ndot_rpm_s=xnhdot, pnrm_pct=pnrm, p3q2=p3q2, wf_pph=wf_pph, a8_in2=a8_in2,
             vsv_deg=vsv_deg, w2_lbm_s=w2, p3_psia=p3, t3_degR=t3, t4_degR=t4, t41_degR=t41,
             p5_psia=p5_turb, t5_degR=t5, w5_lbm_s=w41 + wc_nch, p7_psia=p7_now, t7_degR=t7_now,
@@ -399,17 +426,18 @@ class GexxEngine:
         """TIME0's table guesses at this lever (corrected for the engine-face condition)."""
         p, t = self.p, self.p.time0
         k = p.scaling.flow_factor
-        pla = inp.lever
-        theta = inp.t2_degR / T_SL_DEGR
+        pla = inp.command.lever
+        fl = inp.flight
+        theta = fl.t2_degR / T_SL_DEGR
 
         def tab(ys: tuple[float, ...]) -> float:
             return fct(pla, t.pla0, t.dpla, ys)
 
         return GexxState(
-            n_rpm=pla * math.sqrt(inp.t2_degR) / p.corrected_speed_gain, ndot_rpm_s=0.0,
+            n_rpm=pla * math.sqrt(fl.t2_degR) / p.corrected_speed_gain, ndot_rpm_s=0.0,
             qpc_btu_s=0.0, gh_guess=tab(t.gh), hl41r_guess=tab(t.hl41r), p5q_guess=tab(t.p5q),
             tm_burner_degR=tab(t.tm_burner_degR) * theta, w7_lbm_s=0.0, h7_btu_lbm=0.0,
-            p7_psia=0.0, wf_pph=k * inp.p2_psia * tab(t.wf_over_p2) * math.sqrt(theta),
+            p7_psia=0.0, wf_pph=k * fl.p2_psia * tab(t.wf_over_p2) * math.sqrt(theta),
             a8_in2=k * tab(t.a8_in2), vsv_deg=p.compressor.vsv.nominal_deg(pla),
             trb_idx=(0, 0, 0, 0, 0))
 
@@ -419,10 +447,11 @@ class GexxEngine:
         ``initial_state`` for a converged steady state anywhere."""
         p = self.p
         t = p.time0
+        pla = inp.command.lever
         s = self._guess(inp)._replace(
-                    tm_burner_degR=fct(inp.lever, t.pla0, t.dpla, t.tm_burner_degR),
-                    wf_pph=p.scaling.flow_factor * inp.p2_psia
-                    * fct(inp.lever, t.pla0, t.dpla, t.wf_over_p2))
+                    tm_burner_degR=fct(pla, t.pla0, t.dpla, t.tm_burner_degR),
+                    wf_pph=p.scaling.flow_factor * inp.flight.p2_psia
+                    * fct(pla, t.pla0, t.dpla, t.wf_over_p2))
         n_hold = s.n_rpm
         dt = p.native_dt_s
         new, out = self._evaluate(n_hold, s.tm_burner_degR, s, inp, dt, True, True)
@@ -444,7 +473,6 @@ class GexxEngine:
         # (ctrl_elapsed_s = 0 makes it due after one native step).
         return new._replace(hold_speed=True, ctrl_elapsed_s=0.0), out
 
-
     def _state_of(self, x, t2_degR: float) -> GexxState:
         p = self.p
         x = [float(v) for v in x]        # Python floats on the hot path, not numpy scalars
@@ -458,14 +486,14 @@ class GexxEngine:
         """Steady-state residuals: every state stationary under one step, both loops nulled."""
         p = self.p
         dt = p.native_dt_s
-        s = self._state_of(x, inp.t2_degR)
+        s = self._state_of(x, inp.flight.t2_degR)
         try:
             new, out = self._evaluate(s.n_rpm, s.tm_burner_degR, s, inp, dt, False, True)
         except OFF_MAP:
             return np.full(len(x), np.inf), None     # off every map: the line search backs off
         pnrm = out.pnrm_pct
-        e_n, e_pr = p.control.errors(inp.lever, pnrm, new.n_rpm, new.ndot_rpm_s,
-                                     out.p3_psia / inp.p2_psia)
+        e_n, e_pr = p.control.errors(inp.command.lever, pnrm, new.n_rpm, new.ndot_rpm_s,
+                                     out.p3_psia / inp.flight.p2_psia)
         r = [new.ndot_rpm_s / 100.0,
              (new.gh_guess - s.gh_guess),
              (new.hl41r_guess - s.hl41r_guess) * 100.0,
@@ -496,7 +524,8 @@ class GexxEngine:
         g = self._guess(inp)
         # volume at the turbine-exit state of the guess, nozzle area that passes its flow
         _, o = self._evaluate(g.n_rpm, g.tm_burner_degR, g, inp, 0.0, True, True)
-        a8 = p.nozzle.area_for_flow(o.w7_lbm_s, o.t7_degR, o.p7_psia, inp.pamb_psia)
+        a8 = p.nozzle.area_for_flow(o.w7_lbm_s, o.t7_degR, o.p7_psia, inp.flight.pamb_psia) \
+            / inp.health.core_nozzle_area
         h7 = p.gas.h_products(o.t5_degR, o.wf_pph / S_PER_H / (o.w5_lbm_s - o.wf_pph / S_PER_H))
         x = np.array([g.n_rpm, g.gh_guess, g.hl41r_guess, g.p5q_guess, g.tm_burner_degR,
                       o.w7_lbm_s, h7, o.p7_psia, g.wf_pph, a8])
@@ -513,7 +542,7 @@ class GexxEngine:
                     moved = True
             if not moved:
                 break
-        s = self._state_of(x, inp.t2_degR)
+        s = self._state_of(x, inp.flight.t2_degR)
         new, out = self._evaluate(s.n_rpm, s.tm_burner_degR, s, inp, p.native_dt_s, False, True)
         s = s._replace(trb_idx=new.trb_idx, ndot_rpm_s=new.ndot_rpm_s, qpc_btu_s=new.qpc_btu_s,
                     p3q2=new.p3q2, ctrl_elapsed_s=0.0, last_out=out)

@@ -23,11 +23,7 @@ files, the date). Deterministic: the same engine data give the same numbers.
 
 from __future__ import annotations
 
-import datetime
-import hashlib
 import math
-import sys
-import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -35,11 +31,12 @@ import numpy as np
 
 from ..atmosphere import flight_condition
 from ..config import ConfigError
-from ..interfaces import EngineInputs
+from ..interfaces import engine_inputs, with_loads
 from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
+from .schema import (  # noqa: F401  (data_hash, GENERATED: the generator's API too)
+    BLEED_REF_FRAC, FIELDS, FUEL_RATIOS, GENERATED, N1_OFFSETS, OFFTAKE_REF_HP, data_hash)
 
 GENERATOR_VERSION = "2"
-GENERATED = ("tf.toml", "tf_subidle.toml")      # this generator's outputs: not engine data
 ALT_FT = (0.0, 7500.0, 15000.0, 22500.0, 30000.0, 37500.0, 45000.0)
 MACH = (0.0, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9)
 LEVERS = (0.0, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 1.0)
@@ -50,48 +47,6 @@ METAL_STEP_DEGR = 50.0
 # of idle N2. Just above: at high Mach the ram holds N1 above what the first levers demand, so the
 # levers alone leave a gap of 10 % N2 there.
 IDLE_FRACS = (0.88, 0.92, 0.96, 1.04, 1.08, 1.12, 1.16)
-# fuel flows, as fractions of the steady one, at which the rates and outputs are tabulated
-# (speeds held): the large-signal response of a slam, whose acceleration and deceleration
-# schedules reach 3 and 0.3 times the steady fuel at altitude (4.5.3.5: nonlinear methods)
-FUEL_RATIOS = (0.3, 0.6, 1.4, 2.0, 3.0)
-# the fan's speed off its steady value at the held N2, as a fraction of that value, at which the
-# rates and outputs are tabulated (fuel steady): a lagging fan in an acceleration, a leading one in
-# a deceleration (the N1 lag of Eq. 10, large-signal: its torque is far from linear there)
-N1_OFFSETS = (-0.3, -0.15, -0.05, 0.05, 0.15, 0.3)
-FIELDS = ("wfc", "n1c", "n2c", "fg_core", "fg_bypass", "w2c", "core_frac", "egt", "p3", "tm",
-          "tau_n1", "tau_n2", "n2dot_tm", "n1dot_tm", "egt_tm", "dfg_tm", "dp3_tm") + tuple(
-              f"{y}_q{i}" for y in ("n2dot", "n1dot", "dfg", "degt", "dp3")
-              for i in range(len(FUEL_RATIOS))) \
-    + tuple(f"{y}_d{i}" for y in ("n2dot", "n1dot", "dfg", "degt", "dp3")
-            for i in range(len(N1_OFFSETS))) \
-    + tuple(f"{sub}_{y}" for sub in ("bleed", "offtake")
-            for y in ("wfc", "n1c", "egt", "p3", "fg"))
-# subsystem offsets (AIR4548B 4.5.1.3) per these amounts of customer bleed and HP offtake
-BLEED_REF_FRAC = 0.05
-OFFTAKE_REF_HP = 200.0
-
-
-def add_parser(sub) -> None:
-    from ..engine_cli import guarded
-    ap = sub.add_parser("tf-generate", help="generate an engine's transfer-function model data "
-                        "from its aerothermo model", description=__doc__)
-    ap.add_argument("engine", metavar="ENGINE", help="an engine folder name under engines/")
-    ap.add_argument("--out", help="write here instead of ENGINE/tf.toml")
-    ap.add_argument("--alts", help="grid altitudes, ft, comma-separated (default "
-                    + ",".join(f"{a:g}" for a in ALT_FT) + ")")
-    ap.add_argument("--machs", help="grid Mach numbers, comma-separated (default "
-                    + ",".join(f"{m:g}" for m in MACH) + ")")
-    ap.set_defaults(func=guarded(main))
-
-
-def data_hash(folder: Path) -> str:
-    """sha256 over the engine folder's data files (not the generated TF data)."""
-    h = hashlib.sha256()
-    for f in sorted(folder.iterdir()):
-        if f.is_file() and f.suffix == ".toml" and f.name not in GENERATED:
-            h.update(f.name.encode())
-            h.update(f.read_bytes())
-    return h.hexdigest()
 
 
 def baselines(at, progress=None, alts=ALT_FT, machs=MACH) -> list[dict]:
@@ -157,7 +112,7 @@ def _node(at, alt_ft: float, mach: float) -> dict:
 def _point(at, eng, lev: float, fc, th: float, de: float) -> dict:
     """One steady point of a curve (engine eng at lever lev) and its responses, computed
     with the aerothermo engine at."""
-    inp = EngineInputs(lev, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+    inp = engine_inputs(lev, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach)
     s, o = eng.initial_state(inp)
     # each spool's own time constant: its speed perturbed, fuel and the other speed held
     d1 = held(at, s._replace(n1_rpm=s.n1_rpm * (1.0 + SPEED_STEP)), inp)
@@ -178,8 +133,8 @@ def _point(at, eng, lev: float, fc, th: float, de: float) -> dict:
     fg_m = dm.thrust_lbf + dm.w2_lbm_s * ram_v - (o.thrust_lbf + o.w2_lbm_s * ram_v)
     table["dfg_tm"] = -fg_m / de / (METAL_STEP_DEGR / th)
     table["dp3_tm"] = -(dm.p3_psia - o.p3_psia) / de / (METAL_STEP_DEGR / th)
-    for sub, sub_inp in (("bleed", replace(inp, bleed_frac=BLEED_REF_FRAC)),
-                         ("offtake", replace(inp, offtake_hp=OFFTAKE_REF_HP))):
+    for sub, sub_inp in (("bleed", with_loads(inp, bleed_frac=BLEED_REF_FRAC)),
+                         ("offtake", with_loads(inp, offtake_hp=OFFTAKE_REF_HP))):
         table.update(subsystem_offsets(at, s, o, sub_inp, th, de, tau_n1, table, sub))
     core = 1.0 / (1.0 + o.bpr)
     return dict(
@@ -216,7 +171,7 @@ def fan_offset_table(at, s, o, inp, th: float, de: float) -> dict:
     """With N2 and the fuel held and the fan at N1_OFFSETS off its steady speed: both spools'
     corrected rates (%/s), the changes of EGT and P3 and the gross thrust (corrected; made relative
     to the steady curve by the caller)."""
-    ram_v = inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
+    ram_v = inp.flight.v0_ft_s / G_LBM_FT_PER_LBF_S2
     fg0 = (o.thrust_lbf + o.w2_lbm_s * ram_v) / de
     rows = _held_responses(at, o, inp, th, de,
                            [s._replace(n1_rpm=s.n1_rpm * (1.0 + d)) for d in N1_OFFSETS],
@@ -326,68 +281,3 @@ def write_toml(path: Path, nodes: list[dict], provenance: dict, alts=ALT_FT,
             lines.append(f"{k} = [{', '.join(f'{v:.10g}' for v in nd[k])}]")
         lines.append("")
     path.write_text("\n".join(lines))
-
-
-def _grid(text, default, name, lo, hi):
-    from ..engine_cli import UsageError
-    if text is None:
-        return default
-    try:
-        vals = tuple(float(v) for v in text.split(","))
-    except ValueError:
-        raise UsageError(f"{name} {text}: not a comma-separated list of numbers") from None
-    if len(vals) < 2 or any(b <= a for a, b in zip(vals, vals[1:])) \
-            or not all(lo <= v <= hi for v in vals):
-        raise UsageError(f"{name} {text}: give at least two increasing values in [{lo:g}, {hi:g}]")
-    return vals
-
-
-def main(args) -> int:
-    from ..engines import load_engine, resolve_engine_dir
-    folder = resolve_engine_dir(args.engine)
-    eng = load_engine(folder)
-    at = getattr(eng, "full", eng)
-    if at.kind != "turbofan":
-        raise ConfigError(f"tf-generate {args.engine}: transfer-function models are generated for "
-                          f"turbofan engines; {at.p.name} is a {at.kind}")
-    t0 = time.perf_counter()
-    show = sys.stderr.isatty()
-
-    def progress(k, n):
-        if show:
-            bar = "#" * (30 * k // n)
-            print(f"\r  [{bar:<30}] {k}/{n} flight conditions", end="", file=sys.stderr)
-        elif k % 5 == 0 or k == n:
-            print(f"  {k}/{n} flight conditions", file=sys.stderr)
-
-    alts = _grid(args.alts, ALT_FT, "--alts", 0.0, 50000.0)
-    machs = _grid(args.machs, MACH, "--machs", 0.0, 0.95)
-    nodes = baselines(at, progress, alts, machs)
-    if show:
-        print(file=sys.stderr)
-    prov = dict(generator="plugin.tf.generate", generator_version=GENERATOR_VERSION,
-                engine=at.p.name, engine_data_sha256=data_hash(folder),
-                date=datetime.date.today().isoformat())
-    out = Path(args.out) if args.out else folder / "tf.toml"
-    write_toml(out, nodes, prov, alts, machs)
-    print(f"{out}: {len(nodes)} flight conditions x up to {len(LEVERS)} power settings in "
-          f"{time.perf_counter() - t0:.1f} s")
-    t1 = time.perf_counter()
-    from . import subidle_tables as st
-
-    def progress_low(k, n):
-        if show:
-            print(f"\r  [{'#' * (30 * k // n):<30}] {k}/{n} sub-idle slices", end="",
-                  file=sys.stderr)
-        elif k % 20 == 0 or k == n:
-            print(f"  {k}/{n} sub-idle slices", file=sys.stderr)
-
-    table, filled = st.generate(eng, progress_low)
-    if show:
-        print(file=sys.stderr)
-    out_low = out.with_name(out.stem + "_subidle" + out.suffix)
-    st.write_toml(out_low, table, filled, dict(prov, generator="plugin.tf.subidle_tables",
-                                              generator_version=st.VERSION))
-    print(f"{out_low}: {table[..., 0].size} sub-idle points ({len(filled)} filled by "
-          f"extrapolation) in {time.perf_counter() - t1:.1f} s")
-    return 0

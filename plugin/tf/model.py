@@ -11,7 +11,9 @@ departures exactly the lag to the baseline). Thrust (on N1), EGT and P3 (on N2) 
 baselines plus the same three direct responses: Eq. 9's lead in state form,
 Y = Y_ss(N) + D (Wf - Wf_ss(N)). The burner metal lags its baseline with the heat-soak time
 constant. The same EEC as the aerothermo engine sits in front (plugin/control/fadec.py). Below idle
-the full-range wrapper runs the sub-idle tables (plugin/tf/subidle_tables.py).
+the full-range wrapper runs the sub-idle tables
+(plugin/tf/subidle_tables.py, plugin/tf/fullrange.py).
+The model ignores Health (its tables are those of the new engine); its EEC reads Sensed.
 """
 
 from __future__ import annotations
@@ -26,9 +28,9 @@ from typing import NamedTuple
 import numpy as np
 
 from ..config import ConfigError, open_section
-from ..interfaces import EngineInputs
+from ..interfaces import Capabilities, EngineInputs, engine_inputs
 from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
-from .generate import BLEED_REF_FRAC, FIELDS, FUEL_RATIOS, N1_OFFSETS, OFFTAKE_REF_HP
+from .schema import BLEED_REF_FRAC, FIELDS, FUEL_RATIOS, N1_OFFSETS, OFFTAKE_REF_HP, data_hash
 
 
 # One flight condition's baselines: arrays over its steady points (plugin/tf/generate.py FIELDS)
@@ -201,7 +203,7 @@ def lag19(y_prev: float, x: float, x_prev: float, tau: float, dt: float) -> floa
 class TFEngine:
     kind = "turbofan-tf"
     spools = 2
-    takes_offtake = True
+    capabilities = Capabilities(offtake=True)
     extra_columns = ("n1_rpm", "n2_rpm", "n1dot_rpm_s", "n2dot_rpm_s", "p3_psia", "opr", "t45_degR",
                      "thrust_core_lbf", "thrust_bypass_lbf", "tm_burner_degR", "off_map")
     lever_range = (0.0, 1.0)
@@ -214,6 +216,10 @@ class TFEngine:
         self._soak_dt, self._soak = None, ()
 
     lever_default = property(lambda self: self.p.lever_default)
+
+    @property
+    def running_model(self) -> "TFEngine":
+        return self
 
     def lever_from_throttle(self, t):
         return t
@@ -229,18 +235,18 @@ class TFEngine:
         """The grid nodes around this flight condition with a nonzero bilinear weight:
         ((node, weight), ...), and the node that carries all the weight or None. The last flight
         condition's are kept."""
-        key = (inp.p2_psia, inp.t2_degR, inp.pamb_psia)
+        key = inp.flight
         if key == self._w_key:
             return self._w
-        w = self._weights_at(inp)
+        w = self._weights_at(key)
         self._w_key, self._w = key, w
         return w
 
-    def _weights_at(self, inp: EngineInputs):
+    def _weights_at(self, fl):
         p = self.p
-        pr = inp.p2_psia / p.inlet_recovery / inp.pamb_psia
+        pr = fl.p2_psia / p.inlet_recovery / fl.pamb_psia
         mach = math.sqrt(max(5.0 * (pr ** (2.0 / 7.0) - 1.0), 0.0)) if pr > 1.0 else 0.0
-        r = inp.pamb_psia / P_SL_PSIA
+        r = fl.pamb_psia / P_SL_PSIA
         alt = (1.0 - r ** 0.190263) / 6.87559e-6 if r > 0.2234 else \
             36089.24 + math.log(0.2234 / r) / 4.80634e-5
         ia, fa = _seg(p.alt_ft, alt)
@@ -343,11 +349,12 @@ class TFEngine:
     def state_at(self, inp: EngineInputs, wf_pph: float, n1c=None, n2c=None, tmc=None):
         """The TF state at fuel flow wf_pph, steady (speeds None) or with the given corrected
         speeds and metal temperature (initialising from another model's state)."""
-        th = inp.t2_degR / T_SL_DEGR
-        de = inp.p2_psia / P_SL_PSIA
+        fl, ld = inp.flight, inp.loads
+        th = fl.t2_degR / T_SL_DEGR
+        de = fl.p2_psia / P_SL_PSIA
         w = self._weights(inp)
         wfc = wf_pph / (de * math.sqrt(th))
-        kb, ko = inp.bleed_frac / BLEED_REF_FRAC, inp.offtake_hp / OFFTAKE_REF_HP
+        kb, ko = ld.bleed_frac / BLEED_REF_FRAC, ld.offtake_hp / OFFTAKE_REF_HP
         x2 = self._n2_at_fuel(w, wfc)
         for _ in range(4 if kb or ko else 0):   # the steady N2 with the subsystems' fuel offset
             b = self._on_n2(w, x2)
@@ -379,7 +386,8 @@ class TFEngine:
         c = p.control
         elapsed = s.ctrl_elapsed_s + dt_s
         wf, ru = s.wf_pph, s.ctrl_ru
-        th = inp.t2_degR / T_SL_DEGR
+        fl, ld = inp.flight, inp.loads
+        th = fl.t2_degR / T_SL_DEGR
         rth = math.sqrt(th)
         if elapsed >= c.sample_period_s - 1e-9:                # the EEC on its own frame
             n1 = s.n1c * rth * p.n1_design_rpm / 100.0
@@ -387,7 +395,7 @@ class TFEngine:
             wf, ru = c.step(inp, elapsed, n1, n2, s.n1dot_rpm_s, s.n2dot_rpm_s, s.p3_psia,
                             s.egt_degR, ru, p.n1_design_rpm, p.n2_design_rpm)
             elapsed = 0.0
-        de = inp.p2_psia / P_SL_PSIA
+        de = fl.p2_psia / P_SL_PSIA
         w = self._weights(inp)
         wfc = wf / (de * rth)
         # N2 lags a target: its speed plus the rate that the fuel's departure from the steady fuel
@@ -398,7 +406,7 @@ class TFEngine:
         # constant is scheduled on corrected N2 (the match parameter), N1's on corrected N1.
         # the schedules at the state's speeds come with the state (evaluated when it was made, at
         # that step's flight condition: at most one frame old)
-        kb, ko = inp.bleed_frac / BLEED_REF_FRAC, inp.offtake_hp / OFFTAKE_REF_HP
+        kb, ko = ld.bleed_frac / BLEED_REF_FRAC, ld.offtake_hp / OFFTAKE_REF_HP
         b0 = s.b_n2 or self._on_n2(w, s.n2c, kb, ko)
         t2 = b0[I_TAU_N2]
         b1 = s.b_n1 or self._on_n1(w, s.n1c)   # the fan's time constant at its own speed
@@ -454,16 +462,17 @@ class TFEngine:
             + b2[I_DP3_TM] * dtm
         # net thrust: gross (the direct part of its response rides on the core) less the ram
         # drag of the airflow, computed, not tabulated (a small difference of large numbers)
-        ram = w2c * de / math.sqrt(th) * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2
+        fl = inp.flight
+        ram = w2c * de / math.sqrt(th) * fl.v0_ft_s / G_LBM_FT_PER_LBF_S2
         f_core = (fc + dfg) * de - ram * cf
         f_byp = fb * de - ram * (1.0 - cf)
         rth = math.sqrt(th)
         p3 = (b2[I_P3] + dp3) * de
         return TFOutputs(
-            inp.lever, "run", n1c * rth * p.n1_design_rpm / 100.0,
+            inp.command.lever, "run", n1c * rth * p.n1_design_rpm / 100.0,
             n2c * rth * p.n2_design_rpm / 100.0, n1c * rth, n2c * rth, n1dot, n2dot, wf, p3,
             (b2[I_EGT] + degt) * th, f_core, f_byp, f_core + f_byp, tmc * th, False, False, True,
-            p3 / inp.p2_psia)
+            p3 / fl.p2_psia)
 
 
 def _pad(nodes, names):
@@ -486,7 +495,6 @@ def load_tf(folder: Path, at) -> TFEngine:
     if not path.is_file():
         raise ConfigError(f"{path}: no transfer-function data; generate it with "
                           f"`python -m plugin tf-generate {folder.name}`")
-    from .generate import data_hash
     st = path.stat()
     provenance, alts, machs, nodes = _read_tf(path, st.st_mtime_ns, st.st_size)
     if dict(provenance).get("engine_data_sha256") != data_hash(folder):
@@ -531,8 +539,8 @@ def _read_tf(path: Path, mtime_ns: int, size: int):
 
 def _engine(at, provenance, alts, machs, nodes) -> TFEngine:
     ap = at.p
-    s_idle, o_idle = at.initial_state(EngineInputs(0.0, P_SL_PSIA * ap.inlet_recovery, T_SL_DEGR,
-                                                   P_SL_PSIA, 0.0))
+    _, o_idle = at.initial_state(engine_inputs(0.0, P_SL_PSIA * ap.inlet_recovery, T_SL_DEGR,
+                                                    P_SL_PSIA))
     w31 = o_idle.w2_lbm_s / (1.0 + o_idle.bpr) * (1.0 - ap.hpt_cooling_frac - ap.lpt_cooling_frac)
     soak_tau = ap.soak_metal_capacity_btu_degR / (ap.soak_h_gain * w31)
     table = _pad(nodes, ON_N2)

@@ -18,8 +18,8 @@ and the ram drag. The spool speeds are integrated from the net powers by the sam
 transitions as the aerothermo engine (``plugin/cycle/fullrange.py``), so light-off, hung starts,
 cut-out, windmill and relight follow the same logic; only the gas path is replaced by tables.
 
-Not in the tables: customer bleed below idle (generated without bleed) and the fuel's mass while
-unlit (a few per mille of the flow). Points where the aerothermo gas path does not converge (a
+Not in the tables: customer bleed below idle (generated without bleed), the fuel's mass while
+unlit (a few per mille of the flow) and component health (the TF model ignores Health). Points where the aerothermo gas path does not converge (a
 nearly stopped fan with the core above 35 %, which no engine reaches) are filled by extrapolation
 along the speed ratio; a lookup that touches one, or that leaves the tables, flags ``off_map``.
 """
@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from ..config import ConfigError, open_section
-from ..interfaces import EngineInputs
+from ..interfaces import EngineInputs, engine_inputs
 from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
 from ..cycle.subidle import SubIdleModel, SubIdleResult
 
@@ -69,7 +69,7 @@ def generate(eng, progress=None):
     de = rec          # the input P2 carries the running engine's inlet loss (EngineInputs)
     scale = np.array([_SCALE[_KIND[k]](de, 1.0) for k in OUTPUTS])
     for i, ram in enumerate(RAM):
-        inp = EngineInputs(0.0, P_SL_PSIA * rec, T_SL_DEGR, P_SL_PSIA / ram, 0.0)
+        inp = engine_inputs(0.0, P_SL_PSIA * rec, T_SL_DEGR, P_SL_PSIA / ram)
         for j, n2c in enumerate(N2C_PCT):
             n2 = n2c / 100.0 * n2d
             for k, ratio in enumerate(N1_RATIO):
@@ -262,12 +262,13 @@ class SubIdleTableModel:
               starter_btu_s):
         p = self.p
         b = p.burner
-        th = inp.t2_degR / T_SL_DEGR
-        de = inp.p2_psia / P_SL_PSIA
+        fl = inp.flight
+        th = fl.t2_degR / T_SL_DEGR
+        de = fl.p2_psia / P_SL_PSIA
         rth = math.sqrt(th)
         n2c = 100.0 * n2 / self.n2d / rth
         ratio = (n1 / self.n1d) / (n2 / self.n2d)
-        ram = inp.p2_psia / (inp.pamb_psia * p.inlet_recovery)     # free-stream total / static
+        ram = fl.p2_psia / (fl.pamb_psia * p.inlet_recovery)     # free-stream total / static
         eta, qpc = x0 if len(x0) == 2 else self.x_start()
         pw_c, fl_c = de * rth, de / rth
         for _ in range(2):
@@ -289,7 +290,7 @@ class SubIdleTableModel:
         nan = math.nan
         r = SubIdleResult(w2, w13, w21, nan, nan, p3, t3, w36, t4, nan, nan, nan, v[8] * th, nan,
                           nan, nan, w21, v[9] * de, v[10] * de,
-                          w2 * inp.v0_ft_s / G_LBM_FT_PER_LBF_S2, pw_lp, pw_hp, nan, nan, nan,
+                          w2 * fl.v0_ft_s / G_LBM_FT_PER_LBF_S2, pw_lp, pw_hp, nan, nan, nan,
                           nan, nan, qpc, far, b.theta(p3s, t3, w36) / b.theta_ref,
                           eta if lit else 0.0)
         return (eta, qpc), r, not off
