@@ -7,7 +7,18 @@ through the cached property nodes, never through property strings.
 
 from __future__ import annotations
 
+import os
+import tempfile
+import xml.etree.ElementTree as ET
+from contextlib import contextmanager
 from dataclasses import dataclass
+from pathlib import Path
+
+from .config import ConfigError
+from .interfaces import PHASE_CODES
+from .interfaces import Ambient, Controls
+
+RUN = PHASE_CODES["run"]
 
 # Per engine i. (name pattern, direction, unit, range, meaning) -- the ICD's table, as data.
 ENGINE_COMMANDS = (
@@ -18,17 +29,26 @@ ENGINE_COMMANDS = (
     ("propulsion/engine[{i}]/set-running", "in", "-", "0/1",
      "1 before or at the first frame: the engine starts running, balanced at its throttle"),
 )
+# (name pattern, direction, unit, range, meaning, value from the engine's outputs and model code)
 ENGINE_OUTPUTS = (
-    ("propulsion/engine[{i}]/n1", "out", "%", "0..130", "fan (low-pressure) spool speed"),
-    ("propulsion/engine[{i}]/n2", "out", "%", "0..130", "core (high-pressure) spool speed"),
+    ("propulsion/engine[{i}]/n1", "out", "%", "0..130", "fan (low-pressure) spool speed",
+     lambda o, m: o.n1_pct),
+    ("propulsion/engine[{i}]/n2", "out", "%", "0..130", "core (high-pressure) spool speed",
+     lambda o, m: o.n2_pct),
     ("propulsion/engine[{i}]/thrust-lbs", "out", "lbf", "-20000..80000",
-     "net thrust along the thrust axis"),
-    ("propulsion/engine[{i}]/fuel-flow-rate-pps", "out", "lbm/s", "0..10", "fuel flow"),
-    ("propulsion/engine[{i}]/fuel-flow-pph", "out", "lbm/h", "0..30000", "fuel flow"),
-    ("propulsion/engine[{i}]/egt-degC", "out", "degC", "-60..1200", "exhaust gas temperature"),
-    ("propulsion/engine[{i}]/running", "out", "-", "0/1", "engine running (burning)"),
-    ("propulsion/engine[{i}]/phase", "out", "-", "0..9", "regime code (see the table below)"),
-    ("propulsion/engine[{i}]/model", "out", "-", "0/1", "engine model: 0 aerothermo, 1 TF"),
+     "net thrust along the thrust axis", lambda o, m: o.thrust_lbf),
+    ("propulsion/engine[{i}]/fuel-flow-rate-pps", "out", "lbm/s", "0..10", "fuel flow",
+     lambda o, m: o.fuel_flow_pph / 3600.0),
+    ("propulsion/engine[{i}]/fuel-flow-pph", "out", "lbm/h", "0..30000", "fuel flow",
+     lambda o, m: o.fuel_flow_pph),
+    ("propulsion/engine[{i}]/egt-degC", "out", "degC", "-60..1200", "exhaust gas temperature",
+     lambda o, m: o.egt_degR / 1.8 - 273.15),
+    ("propulsion/engine[{i}]/running", "out", "-", "0/1", "engine running (burning)",
+     lambda o, m: 1.0 if o.phase_code == RUN else 0.0),
+    ("propulsion/engine[{i}]/phase", "out", "-", "0..9", "regime code (see the table below)",
+     lambda o, m: float(o.phase_code)),
+    ("propulsion/engine[{i}]/model", "out", "-", "0/1", "engine model: 0 aerothermo, 1 TF",
+     lambda o, m: float(m)),
 )
 FORCE = ("external_reactions/engine{i}/magnitude", "out", "lbf", "-20000..80000",
          "force applied by JSBSim at the engine location along its thrust axis")
@@ -52,12 +72,13 @@ AUTOPILOT = (
     ("ap/heading-setpoint-deg", "in/out", "deg", "0..360",
      "held heading (360 for north); 0 = the heading at engagement (the plug-in latches it)"),
 )
+# the flight controls each autopilot mode drives (aircraft/B747P/Systems/autopilot.xml)
+AUTOPILOT_SURFACES = (("fcs/elevator-cmd-norm",), ("fcs/aileron-cmd-norm", "fcs/rudder-cmd-norm"))
 TRIM_PROPERTIES = ("ic/alpha-deg", "ic/gamma-deg", "fcs/pitch-trim-cmd-norm",
                    "accelerations/udot-ft_sec2", "accelerations/wdot-ft_sec2",
                    "accelerations/qdot-rad_sec2")
 AIRCRAFT_OUTPUTS = ("velocities/vg-fps", "velocities/vc-kts", "position/h-sl-ft",
                     "attitude/psi-deg", "velocities/r-rad_sec", "inertia/weight-lbs")
-from .cycle.fullrange import PHASE_CODES as PHASES   # regime codes (docs/ICD.md)
 PLUGIN_PREFIXES = ("propulsion/engine[", "external_reactions/engine", "fcs/throttle-cmd-norm[",
                    "ap/")
 
@@ -78,6 +99,61 @@ def unknown_plugin_properties(names, n_engines: int) -> list[str]:
     return sorted(n for n in set(names) if n.startswith(PLUGIN_PREFIXES) and n not in known)
 
 
+class ScriptError(ConfigError):
+    """A runscript JSBSim cannot fly as written: one line, exit status 2."""
+
+
+@dataclass(frozen=True)
+class ScriptInfo:
+    aircraft: str
+    properties: tuple[str, ...]      # every property name the script sets or tests
+    end_s: float | None
+
+
+def read_script(script: Path) -> ScriptInfo:
+    """The aircraft a runscript uses, every property name it sets or tests, its end time."""
+    try:
+        root = ET.parse(script).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise ScriptError(f"{script}: not a readable JSBSim runscript ({exc})") from None
+    use = root.find("use")
+    if use is None or not use.get("aircraft"):
+        raise ScriptError(f"{script}: no <use aircraft=...> element")
+    names = [e.get("name") for e in root.iter("set") if e.get("name")]
+    names += [e.text.strip() for e in root.iter("property") if e.text]
+    for cond in root.iter("condition"):
+        names += [tok for tok in (cond.text or "").split() if "/" in tok]
+    run = root.find("run")
+    try:
+        end = float(run.get("end")) if run is not None and run.get("end") else None
+    except ValueError:
+        end = None
+    return ScriptInfo(use.get("aircraft"), tuple(names), end)
+
+
+@contextmanager
+def _jsbsim_output_captured(sink: list):
+    """JSBSim's own console output (file descriptors 1 and 2) into sink[0] for the duration."""
+    saved = [os.dup(1), os.dup(2)]
+    with tempfile.TemporaryFile(mode="w+b") as tmp:
+        try:
+            os.dup2(tmp.fileno(), 1)
+            os.dup2(tmp.fileno(), 2)
+            yield
+        finally:
+            os.dup2(saved[0], 1)
+            os.dup2(saved[1], 2)
+            for fd in saved:
+                os.close(fd)
+            tmp.seek(0)
+            sink.append(tmp.read().decode(errors="replace"))
+
+
+def _one_line(exc: Exception) -> str:
+    lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    return lines[-1] if lines else type(exc).__name__
+
+
 @dataclass
 class EngineNodes:
     throttle: object
@@ -87,23 +163,30 @@ class EngineNodes:
     set_running: object
     outputs: tuple
     force: object
-    tank: object
+
+
+SWITCH_NAMES = ("cutoff", "starter", "ignition", "set-running")
 
 
 class Bridge:
-    def __init__(self, fdm, feed_tanks: list[int]) -> None:
+    """Reads the commands and the flight condition once per frame, writes every output once.
+    warn(message) is told, once per property, of a command outside its range (then clamped)."""
+
+    def __init__(self, fdm, feed_tanks: list[int], warn=None) -> None:
         pm = fdm.get_property_manager()
 
         def node(name: str):
             return pm.get_node(name, True)
 
         self.engines = []
-        for i, tank in enumerate(feed_tanks):
+        for i in range(len(feed_tanks)):
             cmds = [node(p.format(i=i)) for p, *_ in ENGINE_COMMANDS]
             self.engines.append(EngineNodes(*cmds, tuple(node(p.format(i=i))
                                                         for p, *_ in ENGINE_OUTPUTS),
-                                            node(FORCE[0].format(i=i)),
-                                            node(TANK[0].format(j=tank))))
+                                            node(FORCE[0].format(i=i))))
+        self.getters = tuple(g for *_, g in ENGINE_OUTPUTS)
+        self.feed = sorted(set(feed_tanks))            # the tanks the engines burn from
+        self.feed_nodes = tuple(node(TANK[0].format(j=j)) for j in self.feed)
         self.flight = tuple(node(p) for p, *_ in FLIGHT_INPUTS)
         self.trim_request = node(SIMULATION[0][0])
         self.ap: tuple = ()              # declared by the aircraft's autopilot system
@@ -112,8 +195,68 @@ class Bridge:
         self._psi = node("attitude/psi-deg")
         self.trim_nodes = tuple(node(p) for p in TRIM_PROPERTIES)
         self.aircraft = tuple(node(p) for p in AIRCRAFT_OUTPUTS)
+        self._agl = node("position/h-agl-ft")
         self._pm = pm
+        self.fdm = fdm
+        self._error = Exception
         self.tanks: tuple = ()
+        self.warn = warn
+        self._warned: set[str] = set()
+
+    @classmethod
+    def load(cls, script: Path, root: Path, feed_tanks: list[int], info: ScriptInfo,
+             warn=None) -> "Bridge":
+        """JSBSim with its root at `root`, the bridge's properties created, the runscript loaded
+        and its initial condition run. Whatever JSBSim refuses is one ScriptError line."""
+        import sys
+        import jsbsim
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os.environ.setdefault("JSBSIM_DEBUG", "0")    # no banner on stdout (the CSV may go there)
+        fdm = jsbsim.FGFDMExec(str(root), None)
+        fdm.set_debug_level(0)
+        bridge = cls(fdm, feed_tanks, warn)
+        said: list = []
+        try:
+            with _jsbsim_output_captured(said):
+                ok = fdm.load_script(str(script)) and fdm.run_ic()
+        except jsbsim.BaseError as exc:
+            raise ScriptError(f"{script}: JSBSim refuses it: {_one_line(exc)}") from None
+        if not ok:
+            last = [ln.strip() for ln in said[0].splitlines() if ln.strip()] if said else []
+            raise ScriptError(f"{script}: JSBSim could not load it"
+                              + (f": {last[-1]}" if last else ""))
+        bridge.after_load()
+        missing = sorted({n for n in info.properties if not bridge._pm.hasNode(n)})
+        if missing:
+            raise ScriptError(f"{script}: property {missing[0]} is not defined (not by JSBSim, "
+                              "the aircraft, the script nor the plug-in: docs/ICD.md)")
+        bridge._error = jsbsim.BaseError
+        return bridge
+
+    def run(self) -> bool:
+        """JSBSim's step; False when the runscript has ended."""
+        try:
+            return bool(self.fdm.run())
+        except self._error as exc:
+            raise ScriptError(f"JSBSim stopped at t = {self.sim_time():.3f} s: "
+                              f"{_one_line(exc)}") from None
+
+    def run_ic(self) -> None:
+        self.fdm.run_ic()
+
+    def sim_time(self) -> float:
+        return self.fdm.get_sim_time()
+
+    @property
+    def dt_s(self) -> float:
+        return self.fdm.get_delta_t()
+
+    def trim_requested(self) -> bool:
+        return self.trim_request.get_double_value() >= 0.5
+
+    def h_agl_ft(self) -> float:
+        return self._agl.get_double_value()
 
     def after_load(self) -> None:
         """The aircraft's tanks and autopilot properties, once the model is loaded."""
@@ -121,47 +264,76 @@ class Bridge:
         self.tanks = tuple(self._pm.get_node(n, False) for n in names if self._pm.hasNode(n))
         if all(self._pm.hasNode(p) for p, *_ in AUTOPILOT):
             self.ap = tuple(self._pm.get_node(p, False) for p, *_ in AUTOPILOT)
+            self.ap_surfaces = tuple(tuple(self._pm.get_node(p, True) for p in names)
+                                     for names in AUTOPILOT_SURFACES)
 
+    # ------------------------------------------------------------- reads
     def fuel_total_lbs(self) -> float:
         return sum(n.get_double_value() for n in self.tanks)
 
-    def flight_condition(self) -> tuple[float, float, float, float]:
+    def feed_contents(self) -> list[float]:
+        """Contents (lbm) of the feed tanks, in the order of self.feed."""
+        return [n.get_double_value() for n in self.feed_nodes]
+
+    def ambient(self) -> Ambient:
         """Ambient pressure (psia), temperature (degR), Mach, true airspeed (ft/s)."""
         p, t, m, v = (n.get_double_value() for n in self.flight)
-        return p / 144.0, t, m, v
+        return Ambient(p / 144.0, t, m, v)
 
     def throttle(self, i: int) -> float:
         return self.engines[i].throttle.get_double_value()
 
-    def commands(self, i: int) -> tuple[float, bool, bool, bool, bool]:
-        e = self.engines[i]
-        return (e.throttle.get_double_value(), e.cutoff.get_double_value() >= 0.5,
-                e.starter.get_double_value() >= 0.5, e.ignition.get_double_value() >= 0.5,
-                e.set_running.get_double_value() >= 0.5)
+    def _out_of_range(self, i: int, what: str, v: float, used: float) -> None:
+        name = (ENGINE_COMMANDS[0][0] if what == "throttle" else
+                ENGINE_COMMANDS[1 + SWITCH_NAMES.index(what)][0]).format(i=i)
+        if self.warn is not None and name not in self._warned:
+            self._warned.add(name)
+            rng = "0..1" if what == "throttle" else "0 or 1"
+            self.warn(f"{name} = {v:g} is outside {rng}; used as {used:g}")
 
-    def write(self, i: int, out, model_code: int) -> None:
+    def controls(self, i: int) -> Controls:
         e = self.engines[i]
-        wf_pph = out.fuel_flow_pph
-        vals = (out.n1_pct, out.n2_pct, out.thrust_lbf, wf_pph / 3600.0, wf_pph,
-                out.egt_degR / 1.8 - 273.15, 1.0 if out.phase == "run" else 0.0,
-                float(PHASES.get(out.phase, 0)),
-                float(model_code))
-        for n, v in zip(e.outputs, vals):
-            n.set_double_value(v)
-        e.force.set_double_value(out.thrust_lbf)
+        thr = e.throttle.get_double_value()
+        if not 0.0 <= thr <= 1.0:
+            used = min(max(thr, 0.0), 1.0) if thr == thr else 0.0
+            self._out_of_range(i, "throttle", thr, used)
+            thr = used
+        return Controls(thr, self._switch(i, "cutoff", e.cutoff),
+                        self._switch(i, "starter", e.starter),
+                        self._switch(i, "ignition", e.ignition))
 
-    def burn(self, i: int, lbm: float) -> float:
-        """Draw lbm from the engine's feed tank; returns what the tank had to give."""
-        n = self.engines[i].tank
-        have = n.get_double_value()
-        take = min(have, lbm)
-        n.set_double_value(have - take)
-        return take
+    def _switch(self, i: int, what: str, node) -> bool:
+        v = node.get_double_value()
+        if v != 0.0 and v != 1.0:
+            self._out_of_range(i, what, v, 1.0 if v >= 0.5 else 0.0)
+        return v >= 0.5
+
+    def all_controls(self) -> list[Controls]:
+        return [self.controls(i) for i in range(len(self.engines))]
+
+    def set_running(self, i: int) -> bool:
+        return self._switch(i, "set-running", self.engines[i].set_running)
 
     def ap_modes(self) -> tuple[float, float]:
         if not self.ap:
             return 0.0, 0.0
         return self.ap[0].get_double_value(), self.ap[1].get_double_value()
+
+    def aircraft_state(self) -> tuple[float, ...]:
+        return tuple(n.get_double_value() for n in self.aircraft)
+
+    # ------------------------------------------------------------- writes
+    def write(self, outs, codes, forces_lbf) -> None:
+        """Every engine output and force, once."""
+        getters = self.getters
+        for e, o, m, f in zip(self.engines, outs, codes, forces_lbf):
+            for n, g in zip(e.outputs, getters):
+                n.set_double_value(g(o, m))
+            e.force.set_double_value(f)
+
+    def set_feed_contents(self, lbm: list[float]) -> None:
+        for n, v in zip(self.feed_nodes, lbm):
+            n.set_double_value(v)
 
     def latch_autopilot(self) -> None:
         """On engagement, a setpoint of 0 takes the current altitude or heading."""
@@ -174,6 +346,26 @@ class Bridge:
             if on and not self._ap_engaged[k] and setp.get_double_value() == 0.0:
                 setp.set_double_value(now.get_double_value())
             self._ap_engaged[k] = on
+
+    @contextmanager
+    def autopilot_held_off(self):
+        """The autopilot disengaged for the duration (the trim's evaluations), then engaged
+        again as it was. The surfaces an engaged mode drives start from neutral: the mode
+        takes them over at its first frame."""
+        if not self.ap:
+            yield
+            return
+        was = [n.get_double_value() for n in self.ap[:2]]
+        for k, n in enumerate(self.ap[:2]):
+            if was[k] >= 0.5:
+                for surf in self.ap_surfaces[k]:
+                    surf.set_double_value(0.0)
+            n.set_double_value(0.0)
+        try:
+            yield
+        finally:
+            for n, v in zip(self.ap[:2], was):
+                n.set_double_value(v)
 
     def set_trim_state(self, alpha_deg: float, trim_norm: float, thrust_lbf: float) -> None:
         a, g, trim = self.trim_nodes[:3]
@@ -189,5 +381,17 @@ class Bridge:
     def set_throttle(self, i: int, throttle: float) -> None:
         self.engines[i].throttle.set_double_value(throttle)
 
-    def aircraft_state(self) -> tuple[float, ...]:
-        return tuple(n.get_double_value() for n in self.aircraft)
+
+def stock_b747(throttle_norm: float = 1.0):
+    """The jsbsim package's own B747 (its four built-in table engines) on the runway at reset00,
+    engines running at the throttle: the yardstick of bench, a peer in the tests."""
+    import jsbsim
+    os.environ.setdefault("JSBSIM_DEBUG", "0")
+    fdm = jsbsim.FGFDMExec(None, None)
+    fdm.set_debug_level(0)
+    if not (fdm.load_model("B747") and fdm.load_ic("reset00", True) and fdm.run_ic()):
+        raise ScriptError("the jsbsim package's B747 could not be loaded")
+    fdm["propulsion/set-running"] = -1
+    for i in range(4):
+        fdm[f"fcs/throttle-cmd-norm[{i}]"] = throttle_norm
+    return fdm

@@ -1,91 +1,146 @@
-"""The installed engines of an aircraft and the choice of model for each: aerothermo (AT) or
-transfer-function (TF), fixed or by frame budget (AIR4548B 3.5.2, 4.1.2, 4.2.1).
+"""The installed engines of an aircraft: their models and states, the choice of model for each,
+the fuel each draws from its feed tank, and the forces they give.
 
-With a budget, the propulsion measures each model's cost on this host at start (a short calibration
-flown at the initial condition, as the seed's benchmark programs do), gives the aerothermo model to
-as many engines as fit with at least 50 % margin (first-of-a-kind models exceed estimates by up to
-2x) and the TF model to the rest, and says so. While flying it watches the measured engine work per
-frame: after sustained overruns it demotes one aerothermo engine to TF, and after sustained margin
-promotes one back (hysteresis: promotion needs the promoted engine's extra cost to fit with 50 %
-margin for 10 s; demotion needs 1 s of overruns).
+Model choice (AIR4548B 3.5.2, 4.1.2, 4.2.1): aerothermo (AT), transfer-function (TF), or by frame
+budget. With a budget, the propulsion measures each model's cost on this host at start (a short
+calibration flown at the initial condition, as the seed's benchmark programs do), gives the
+aerothermo model to as many engines as fit with at least 50 % margin (first-of-a-kind models exceed
+estimates by up to 2x) and the TF model to the rest, and says so. While flying it watches the
+measured engine work per frame: after sustained overruns it demotes one aerothermo engine to TF,
+and after sustained margin promotes one back (hysteresis: promotion needs the promoted engine's
+extra cost to fit with 50 % margin for 10 s; demotion needs 1 s of overruns). Switching is
+bumpless: the new model continues the old one's state (the model layer's `continue_from`), and the
+thrust and EGT it shows are blended from the old model's over 0.5 s.
 
-Switching is bumpless: the new model starts from the old one's state (speeds, metal temperature,
-fuel flow, the EEC's ratio units and measurements; below idle the two share one low-speed model and
-its state), and the thrust and EGT it shows are blended from the old model's over 0.5 s.
+Fuel, as JSBSim's own propulsion does it: starvation is recomputed every frame. An engine whose
+feed tank holds nothing gets no fuel (Supply.fuel False: it flames out as if cut off); when the
+tank is refilled, fuel reaches it again and it can be relit. Each engine's burn is drawn from its
+tank in engine order; a tank that cannot give the whole burn gives what it has.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import replace
-
-from .cycle.fullrange import FULL, FullRangeEngine
+from .atmosphere import engine_face
 from .engines import load_engine
+from .interfaces import (Ambient, Controls, EngineCommand, EngineInputs, EngineOutputs,
+                         FlightCondition, Loads, Supply, outputs)
 
+MODELS = ("aerothermo", "tf")
 MODEL_CODES = {"aerothermo": 0, "tf": 1}    # propulsion/engine[i]/model (docs/ICD.md)
 MARGIN = 1.5                  # budget >= 1.5 x the measured cost (50 % margin)
 DEMOTE_AFTER_S = 1.0          # sustained overruns before an engine is demoted
 PROMOTE_AFTER_S = 10.0        # sustained margin before one is promoted back
-
-
-def _switch_state(s, src, dst, inp):
-    """dst's state continuing src's state s (both full-range engines of the same engine)."""
-    if s.regime != FULL:         # below idle: the same speeds, flame, starter; dst's gas path
-        o = s.last_out
-        return s._replace(full=None, x=tuple(dst.low_x_from(s, inp)),
-                          blend=(), blend_from=(o.thrust_lbf, o.egt_degR))
-    o = s.last_out
-    n1, n2 = src.ad.speeds(s.full)
-    tm = src.ad.metal(s.full)
-    carry = s._replace(n1_rpm=n1, n2_rpm=n2, tm_burner_degR=tm, wf_pph=o.wf_pph,
-                       p3_psia=o.p3_psia, n1dot_rpm_s=o.n1dot_rpm_s, n2dot_rpm_s=o.n2dot_rpm_s)
-    fs = dst.ad.full_state(dst, inp, carry)
-    return s._replace(full=fs, blend=(), blend_from=(o.thrust_lbf, o.egt_degR))
+S_PER_H = 3600.0
 
 
 class Propulsion:
-    """Engines by position; `model`: aerothermo, tf or auto (by budget_ms per frame)."""
+    """Engines by position. model: aerothermo, tf or auto (by budget_ms of engine work per
+    frame); feed_tanks: the tank index each engine burns from (None: no fuel accounting, every
+    engine supplied)."""
 
-    def __init__(self, engine_types: list[str], model: str = "aerothermo",
-                 budget_ms: float | None = None, report=print, slow_hook=None) -> None:
-        if model not in ("aerothermo", "tf", "auto"):
-            raise ValueError(f"model {model!r}")
+    def __init__(self, engine_types: list[str], feed_tanks: list[int] | None = None,
+                 model: str = "aerothermo", budget_ms: float | None = None, report=print,
+                 slow_hook=None) -> None:
+        if model not in MODELS + ("auto",):
+            raise ValueError(f"model {model!r}: one of aerothermo, tf, auto")
         if model == "auto" and (budget_ms is None or not budget_ms > 0.0):
             raise ValueError("--model auto needs a positive --budget-ms")
+        n = len(engine_types)
+        if feed_tanks is not None and len(feed_tanks) != n:
+            raise ValueError(f"{n} engines but {len(feed_tanks)} feed tanks")
         self.mode = model
         self.budget_s = None if budget_ms is None else budget_ms / 1000.0
         self.report = report
         self.slow_hook = slow_hook          # test hook: (sim time s) -> extra seconds per AT step
-        names = sorted(set(engine_types))
-        need = ("aerothermo", "tf") if model == "auto" else (model,)
-        self.models = {(t, m): load_engine(t, model=m) for t in names for m in need}
         self.types = list(engine_types)
-        n = len(engine_types)
+        self.n = n
+        names = sorted(set(engine_types))
+        need = MODELS if model == "auto" else (model,)
+        self.models = {(t, m): load_engine(t, model=m) for t in names for m in need}
+        if model == "auto":
+            for key, eng in self.models.items():
+                if not eng.capabilities.model_switch:
+                    raise ValueError(f"{key[0]}/{key[1]}: --model auto needs engines that can "
+                                     "switch models (low-speed data)")
         self.active = [model if model != "auto" else "aerothermo"] * n
-        self.cost_s = {}
+        self.feed_tanks = None if feed_tanks is None else list(feed_tanks)
+        self.tanks = sorted(set(feed_tanks)) if feed_tanks is not None else []
+        self._tank_slot = [self.tanks.index(j) for j in feed_tanks] if feed_tanks else []
+        self.cost_s: dict = {}
         self.over_s = self.under_s = 0.0
         self.events: list[tuple[float, str]] = []
-        if model == "auto":
-            for t in names:
-                for m in need:
-                    if not isinstance(self.models[(t, m)], FullRangeEngine):
-                        raise ValueError(f"{t}/{m}: --model auto needs engines with low-speed data")
+        self.states: list = [None] * n
+        self.inputs: list = [None] * n
+        self.outs: list[EngineOutputs] = [None] * n
+        self.forces_lbf = [0.0] * n
+        self.burned_lbm = [0.0] * n
+        self.starved = [False] * n
+        self.t_s = 0.0
 
+    # ------------------------------------------------------------- queries
     def engine(self, i: int):
         return self.models[(self.types[i], self.active[i])]
 
     def code(self, i: int) -> int:
         return MODEL_CODES[self.active[i]]
 
+    def codes(self) -> list[int]:
+        return [MODEL_CODES[m] for m in self.active]
+
+    def low_speed(self, i: int) -> bool:
+        return self.engine(i).capabilities.low_speed
+
+    # ------------------------------------------------------------- inputs
+    def _flight(self, amb: Ambient) -> dict:
+        """The flight condition at each engine type's face (inlet recovery is the engine's)."""
+        fcs = {}
+        for t in set(self.types):
+            m = self.models[(t, self.active[self.types.index(t)])]
+            rec = m.p.inlet_recovery
+            if rec not in fcs:
+                p2, t2 = engine_face(amb.pamb_psia, amb.tamb_degR, amb.mach, rec)
+                fcs[rec] = FlightCondition(p2, t2, amb.pamb_psia, amb.v_ft_s, amb.mach)
+        return fcs
+
+    def _inputs(self, m, fc: FlightCondition, c: Controls, fuel: bool,
+                loads: Loads = Loads()) -> EngineInputs:
+        lever = m.lever_from_throttle(min(max(c.throttle_norm, 0.0), 1.0))
+        inp = EngineInputs(fc, EngineCommand(lever, c.starter, c.ignition, c.cutoff), loads,
+                           Supply(fuel) if not fuel else _SUPPLIED)
+        return m.clamp_inputs(inp)[0]
+
     # ------------------------------------------------------------- start
-    def calibrate(self, inputs: list, dt_s: float, steps: int = 240) -> None:
+    def start(self, amb: Ambient, controls: list[Controls], running: list[bool],
+              tank_lbm: list[float] | None = None) -> list[EngineOutputs]:
+        """Every engine's initial state: balanced at its throttle where running, else at rest
+        with its fuel lever at cutoff (until the crew opens it)."""
+        for i in range(self.n):
+            if not running[i] and not self.low_speed(i):
+                raise ValueError(f"engine {i}: set-running is 0, and {self.engine(i).p.name} has "
+                                 "no low-speed data (lowspeed.toml) to start from rest")
+        fcs = self._flight(amb)
+        fuel = self._fuel_available(tank_lbm)
+        for i in range(self.n):
+            m = self.engine(i)
+            c = controls[i] if running[i] else controls[i]._replace(cutoff=True)
+            inp = self._inputs(m, fcs[m.p.inlet_recovery], c, fuel[i])
+            self.inputs[i] = inp
+            self.states[i], d = m.initial_state(inp, running=running[i])
+            self.outs[i] = outputs(d)
+            self.forces_lbf[i] = self.outs[i].thrust_lbf
+        return self.outs
+
+    def calibrate(self, dt_s: float, steps: int = 240) -> None:
         """Cost of one step of each model on this host at the initial condition (median of
-        three runs of `steps` steps of the first engine's inputs), then the assignment."""
+        three runs of `steps` steps of the first engine's inputs), then the assignment. Call
+        after start(); start() again afterwards (the models may have changed)."""
         if self.mode != "auto":
             return
         for (t, m), eng in self.models.items():
-            inp = inputs[self.types.index(t)]
-            s0, _ = eng.initial_state(replace(inp, cutoff=False), running=True)
+            inp = self.inputs[self.types.index(t)]
+            inp = inp._replace(command=inp.command._replace(cutoff=False))
+            s0, _ = eng.initial_state(inp, running=True)
             runs = []
             for _ in range(3):
                 s = s0
@@ -94,16 +149,15 @@ class Propulsion:
                     s, _ = eng.step(s, inp, dt_s)
                 runs.append((time.perf_counter() - t0) / steps)
             self.cost_s[(t, m)] = sorted(runs)[1]
-        n = len(self.types)
-        k = n
+        k = self.n
         while k > 0 and MARGIN * self._cost(k) > self.budget_s:
             k -= 1
-        self.active = ["aerothermo" if i < k else "tf" for i in range(n)]
+        self.active = ["aerothermo" if i < k else "tf" for i in range(self.n)]
         at_us = 1e6 * max(self.cost_s[(t, "aerothermo")] for t in set(self.types))
         tf_us = 1e6 * max(self.cost_s[(t, "tf")] for t in set(self.types))
         self.report(f"propulsion: budget {1e3 * self.budget_s:.2f} ms per frame; measured "
                     f"{at_us:.0f} us per aerothermo engine step, {tf_us:.0f} us per TF step on "
-                    f"this host: {k} aerothermo, {n - k} TF ("
+                    f"this host: {k} aerothermo, {self.n - k} TF ("
                     + ", ".join(f"engine {i} {m}" for i, m in enumerate(self.active)) + ")")
 
     def _cost(self, k_at: int) -> float:
@@ -112,67 +166,100 @@ class Propulsion:
                    for i, t in enumerate(self.types))
 
     # ------------------------------------------------------------- per frame
-    def step(self, i: int, state, inp, dt_s: float, t_s: float):
-        out = self.engine(i).step(state, inp, dt_s)
-        if self.slow_hook is not None and self.active[i] == "aerothermo":
-            extra = self.slow_hook(t_s)
-            if extra > 0.0:                      # the test hook: a slower host
-                t_end = time.perf_counter() + extra
-                while time.perf_counter() < t_end:
-                    pass
-        return out
+    def _fuel_available(self, tank_lbm) -> list[bool]:
+        if tank_lbm is None or self.feed_tanks is None:
+            return [True] * self.n
+        return [tank_lbm[self._tank_slot[i]] > 0.0 for i in range(self.n)]
 
-    def watch(self, t_s: float, frame_cost_s: float, dt_s: float, states: list, inputs: list):
-        """After each frame: demote or promote one engine when the budget says so. Returns the
-        states (switched engines' states converted)."""
+    def step(self, t_s: float, dt_s: float, amb: Ambient, controls: list[Controls],
+             tank_lbm: list[float] | None = None) -> list[float] | None:
+        """One frame of every engine. tank_lbm: the contents of self.tanks (in that order) at
+        the frame's start; returns their contents after this frame's burn (None without fuel
+        accounting). Outputs in self.outs, forces in self.forces_lbf."""
+        self.t_s = t_s
+        fcs = self._flight(amb)
+        fuel = self._fuel_available(tank_lbm)
+        left = list(tank_lbm) if tank_lbm is not None and self.feed_tanks is not None else None
+        for i in range(self.n):
+            m = self.engine(i)
+            if fuel[i] == self.starved[i]:              # starvation changes: said once
+                self.starved[i] = not fuel[i]
+                self.events.append((t_s, f"engine {i}: feed tank {self.feed_tanks[i]} "
+                                         + ("empty: no fuel reaches the engine" if not fuel[i]
+                                            else "has fuel again")))
+            inp = self._inputs(m, fcs[m.p.inlet_recovery], controls[i], fuel[i])
+            self.inputs[i] = inp
+            self.states[i], d = m.step(self.states[i], inp, dt_s)
+            if self.slow_hook is not None and self.active[i] == "aerothermo":
+                _busy(self.slow_hook(t_s))
+            o = self.outs[i] = outputs(d)
+            self.forces_lbf[i] = o.thrust_lbf
+            want = o.fuel_flow_pph / S_PER_H * dt_s
+            if left is not None:
+                k = self._tank_slot[i]
+                got = min(left[k], want)
+                left[k] -= got
+            else:
+                got = want
+            self.burned_lbm[i] += got
+        return left
+
+    def watch(self, t_s: float, engine_cost_s: float, dt_s: float) -> None:
+        """After each frame: demote or promote one engine when the budget says so."""
         if self.mode != "auto":
-            return states
-        if frame_cost_s > self.budget_s:
+            return
+        if engine_cost_s > self.budget_s:
             self.over_s += dt_s
             self.under_s = 0.0
         else:
             self.over_s = 0.0
             k = self.active.count("aerothermo")
-            if k < len(self.active):
-                cur = self._cost(k)
-                nxt = self._cost(k + 1)
+            if k < self.n:
+                extra = self._cost(k + 1) - self._cost(k)
                 # promotion only if the measured frame plus the extra the promotion adds fits
                 # with margin
-                if MARGIN * (frame_cost_s + (nxt - cur)) <= self.budget_s:
+                if MARGIN * (engine_cost_s + extra) <= self.budget_s:
                     self.under_s += dt_s
                 else:
                     self.under_s = 0.0
         if self.over_s >= DEMOTE_AFTER_S and "aerothermo" in self.active:
-            i = len(self.active) - 1 - self.active[::-1].index("aerothermo")
-            states[i] = self._switch(i, "tf", states[i], inputs[i], t_s, frame_cost_s)
+            i = self.n - 1 - self.active[::-1].index("aerothermo")
+            self._switch(i, "tf", t_s, engine_cost_s)
             self.over_s = 0.0
         elif self.under_s >= PROMOTE_AFTER_S and "tf" in self.active:
-            i = self.active.index("tf")
-            states[i] = self._switch(i, "aerothermo", states[i], inputs[i], t_s, frame_cost_s)
+            self._switch(i=self.active.index("tf"), to="aerothermo", t_s=t_s,
+                         cost_s=engine_cost_s)
             self.under_s = 0.0
-        return states
 
-    def _switch(self, i, to, state, inp, t_s, frame_cost_s):
-        src = self.engine(i)
-        dst = self.models[(self.types[i], to)]
+    def _switch(self, i: int, to: str, t_s: float, cost_s: float) -> None:
         try:
-            new = _switch_state(state, src, dst, inp)
+            self.switch(i, to)
         except (RuntimeError, ValueError, ZeroDivisionError, OverflowError) as exc:
             self.events.append((t_s, f"engine {i}: switch to {to} failed ({exc}); stays"))
-            return state
+            return
         why = "sustained overrun" if to == "tf" else "margin regained"
-        self.active[i] = to
         self.events.append((t_s, f"engine {i}: {'demoted' if to == 'tf' else 'promoted'} to "
-                                 f"{to} ({why}: frame engine work {1e3 * frame_cost_s:.2f} ms, "
+                                 f"{to} ({why}: frame engine work {1e3 * cost_s:.2f} ms, "
                                  f"budget {1e3 * self.budget_s:.2f} ms)"))
-        return new
 
-    def switch(self, i: int, to: str, state, inp):
-        """Switch engine i to model `to` now (tests, instructor); returns the new state."""
-        if (self.types[i], to) not in self.models:
-            self.models[(self.types[i], to)] = load_engine(self.types[i], model=to)
-        src, dst = self.engine(i), self.models[(self.types[i], to)]
-        new = _switch_state(state, src, dst, inp)
+    def switch(self, i: int, to: str) -> None:
+        """Engine i continues on model `to` from now (budget, tests, instructor)."""
+        if to not in MODELS:
+            raise ValueError(f"model {to!r}: one of {', '.join(MODELS)}")
+        key = (self.types[i], to)
+        if key not in self.models:
+            self.models[key] = load_engine(self.types[i], model=to)
+        src, dst = self.engine(i), self.models[key]
+        self.states[i] = dst.continue_from(self.states[i], src, self.inputs[i])
         self.active[i] = to
-        return new
 
+
+_SUPPLIED = Supply()
+
+
+def _busy(extra_s: float) -> None:
+    """The test hook's slower host: spin for extra_s seconds."""
+    if extra_s > 0.0:
+        t_end = time.perf_counter() + extra_s
+        while time.perf_counter() < t_end:
+            pass

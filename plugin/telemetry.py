@@ -142,3 +142,64 @@ class Recorder:
                 self.rec.disconnect()
             except Exception as exc:
                 self._fail(exc)
+
+
+class RecordingSink:
+    """A flight's sink that records it: the traces from the engines' outputs every `every`
+    frames, the frame cost per layer and the events every frame."""
+
+    def __init__(self, path: Path, n_engines: int, every: int = 4, live: bool = False) -> None:
+        self.rec = Recorder(path, n_engines, live=live)
+        self.every = every
+        self.flight = None
+        self._costs_seen = 0
+        self._times: list[float] = []
+
+    @property
+    def ok(self) -> bool:
+        return self.rec.ok
+
+    @property
+    def path(self) -> Path:
+        return self.rec.path
+
+    def begin(self, flight) -> None:
+        self.flight = flight
+        t0 = flight.t_s
+        for i, o in enumerate(flight.prop.outs):
+            if flight.running_at_start[i]:
+                self.rec.event(t0, f"engine {i}: running at throttle "
+                                   f"{flight.controls[i].throttle_norm:.2f} (N1 {o.n1_pct:.1f} %, "
+                                   f"{o.thrust_lbf:.0f} lbf)")
+            else:
+                self.rec.event(t0, f"engine {i}: at rest ({o.phase})")
+        if flight.trimmed:
+            self.rec.event(t0, "trimmed for level flight at the initial condition")
+
+    def _costs(self) -> None:
+        """Frame costs not yet recorded, each at its frame's time."""
+        f = self.flight
+        while self._costs_seen < len(f.costs):
+            self.rec.cost_of_frame(self._times[self._costs_seen],
+                                   1e6 * f.costs[self._costs_seen].plugin_s)
+            self._costs_seen += 1
+
+    def frame(self, flight) -> None:
+        t = flight.t_s
+        self._times.append(t)
+        self._costs()
+        for t_ev, text in flight.events:
+            self.rec.event(t_ev, text)
+        if flight.frames % self.every:
+            return
+        codes = flight.prop.codes()
+        engine_values = [(o.n1_pct, o.n2_pct, o.thrust_lbf, o.fuel_flow_pph,
+                          o.egt_degR / 1.8 - 273.15, float(o.phase_code), float(m))
+                         for o, m in zip(flight.prop.outs, codes)]
+        vg, vc, h, psi, r, _w, fuel = flight.aircraft()
+        self.rec.frame(t, engine_values, (h, vc, psi, r * 57.29577951308232, fuel))
+
+    def close(self) -> None:
+        if self.flight is not None:
+            self._costs()
+        self.rec.close()

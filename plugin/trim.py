@@ -11,33 +11,32 @@ from __future__ import annotations
 
 import numpy as np
 
-from .atmosphere import engine_face
-from .interfaces import EngineInputs
+from .interfaces import Controls
 
 
 class TrimError(RuntimeError):
     pass
 
 
-def _residual(fdm, bridge, alpha_deg: float, trim_norm: float, thrust_lbf: float) -> np.ndarray:
+def _residual(bridge, alpha_deg: float, trim_norm: float, thrust_lbf: float) -> np.ndarray:
     bridge.set_trim_state(alpha_deg, trim_norm, thrust_lbf)
-    fdm.run_ic()
+    bridge.run_ic()
     return np.array(bridge.body_accelerations())
 
 
-def trim_level(fdm, bridge, n_engines: int, thrust_guess_lbf: float) -> tuple[float, float, float]:
+def trim_level(bridge, thrust_guess_lbf: float) -> tuple[float, float, float]:
     """(alpha deg, pitch trim norm, thrust per engine lbf) for level unaccelerated flight."""
     z = np.array([3.0, 0.0, thrust_guess_lbf])
     scale = np.array([1.0, 0.1, 1000.0])
     for _ in range(30):
-        r = _residual(fdm, bridge, *z)
+        r = _residual(bridge, *z)
         if np.max(np.abs(r * np.array([1.0, 1.0, 100.0]))) < 1e-3:
             return float(z[0]), float(z[1]), float(z[2])
         jac = np.empty((3, 3))
         for j in range(3):
             zp = z.copy()
             zp[j] += 1e-3 * scale[j]
-            jac[:, j] = (_residual(fdm, bridge, *zp) - r) / (1e-3 * scale[j])
+            jac[:, j] = (_residual(bridge, *zp) - r) / (1e-3 * scale[j])
         dz = np.linalg.solve(jac, -r)
         z = z + dz
         if not (-5.0 < z[0] < 15.0 and -1.0 < z[1] < 1.0 and z[2] > 0.0):
@@ -46,14 +45,13 @@ def trim_level(fdm, bridge, n_engines: int, thrust_guess_lbf: float) -> tuple[fl
                     f"(alpha {z[0]:.1f} deg, pitch trim {z[1]:.2f}, thrust {z[2]:.0f} lbf)")
 
 
-def throttle_for_thrust(model, bridge, thrust_lbf: float) -> float:
-    """Throttle whose steady state gives thrust_lbf at the current flight condition."""
-    pamb, tamb, mach, v = bridge.flight_condition()
-    p2, t2 = engine_face(pamb, tamb, mach, model.p.inlet_recovery)
+def throttle_for_thrust(prop, i: int, amb, thrust_lbf: float) -> float:
+    """Throttle whose steady state gives engine i thrust_lbf in the ambient condition amb."""
+    m = prop.engine(i)
+    fc = prop._flight(amb)[m.p.inlet_recovery]
 
     def thrust(thr: float) -> float:
-        inp, _ = model.clamp_inputs(EngineInputs(model.lever_from_throttle(thr), p2, t2, pamb, v))
-        return model.initial_state(inp)[1].thrust_lbf
+        return m.initial_state(prop._inputs(m, fc, Controls(thr), True))[1].thrust_lbf
 
     lo, hi = 0.0, 1.0
     if not thrust(lo) <= thrust_lbf <= thrust(hi):
@@ -63,3 +61,17 @@ def throttle_for_thrust(model, bridge, thrust_lbf: float) -> float:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if thrust(mid) < thrust_lbf else (lo, mid)
     return 0.5 * (lo + hi)
+
+
+def trim_for_level_flight(bridge, prop, thrust_guess_lbf: float = 15000.0) -> None:
+    """Trim at the (airborne) initial condition and set the throttles that hold it. The
+    autopilot is held off during the trim's evaluations (its outputs held), then engaged as the
+    script asked: the trim does not depend on it."""
+    if bridge.h_agl_ft() < 50.0:
+        raise TrimError("the initial condition is on the ground; trim is for flight")
+    with bridge.autopilot_held_off():
+        alpha, trim, thrust = trim_level(bridge, thrust_guess_lbf)
+        amb = bridge.ambient()
+        throttles = [throttle_for_thrust(prop, i, amb, thrust) for i in range(prop.n)]
+    for i, thr in enumerate(throttles):
+        bridge.set_throttle(i, thr)

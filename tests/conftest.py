@@ -1,4 +1,6 @@
-"""Shared helpers: run the real command line in a subprocess, load engines."""
+"""Shared helpers: the real command line, in this process (`cli`) or in a subprocess (`run_cli`,
+where a test needs a process of its own: signals, the README's commands, an installed package);
+flights shared by several tests, flown once per test session; engines loaded once."""
 
 from __future__ import annotations
 
@@ -7,6 +9,8 @@ import io
 import os
 import subprocess
 import sys
+from contextlib import redirect_stderr, redirect_stdout
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
@@ -15,7 +19,15 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
+@dataclass
+class Result:
+    returncode: int
+    stdout: str
+    stderr: str
+
+
 def run_cli(*args: str, cwd: Path = ROOT, check: bool = True) -> subprocess.CompletedProcess:
+    """python -m plugin ARGS in a subprocess."""
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     proc = subprocess.run([sys.executable, "-m", "plugin", *args], cwd=cwd, env=env,
                           capture_output=True, text=True, timeout=300)
@@ -24,8 +36,57 @@ def run_cli(*args: str, cwd: Path = ROOT, check: bool = True) -> subprocess.Comp
     return proc
 
 
+def cli(*args: str, check: bool = True) -> Result:
+    """python -m plugin ARGS in this process: the same parser and commands, stdout and stderr
+    captured (JSBSim's own console output is not Python's and is not captured)."""
+    from plugin.__main__ import main
+    out, err = io.StringIO(), io.StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        try:
+            rc = main([str(a) for a in args])
+        except SystemExit as exc:              # argparse's usage errors
+            rc = exc.code if isinstance(exc.code, int) else 2
+    res = Result(rc, out.getvalue(), err.getvalue())
+    if check and rc != 0:
+        raise AssertionError(f"exit {rc}\nstdout:\n{res.stdout}\nstderr:\n{res.stderr}")
+    return res
+
+
 def csv_rows(text: str) -> list[dict]:
     return list(csv.DictReader(io.StringIO(text)))
+
+
+@dataclass
+class Flown:
+    """A flight flown once for the session: its CSV rows, report and recording."""
+    rows: list
+    stdout: str
+    stderr: str
+    rrd: Path | None
+
+
+class Flights:
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder
+        self.cache: dict = {}
+
+    def __call__(self, script: str, *args: str, every: int = 1, record: bool = False) -> Flown:
+        key = (script, args, every, record)
+        if key not in self.cache:
+            k = len(self.cache)
+            out = self.folder / f"flight{k}.csv"
+            rrd = self.folder / f"flight{k}.rrd" if record else None
+            rec = ["--rerun", str(rrd)] if record else ["--no-rerun"]
+            res = cli("fly", str(ROOT / "scripts" / script), *args, *rec, "--csv", str(out),
+                      "--every", str(every))
+            self.cache[key] = Flown(csv_rows(out.read_text()), res.stdout, res.stderr, rrd)
+        return self.cache[key]
+
+
+@pytest.fixture(scope="session")
+def flights(tmp_path_factory) -> Flights:
+    """flights(script, *options): the runscript under scripts/ flown once per session."""
+    return Flights(tmp_path_factory.mktemp("flights"))
 
 
 @pytest.fixture(scope="session")

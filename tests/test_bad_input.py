@@ -7,11 +7,11 @@ import shutil
 
 import pytest
 
-from conftest import ROOT, csv_rows, run_cli
+from conftest import ROOT, cli, csv_rows
 
 
 def test_out_of_range_inputs_are_clamped_and_warned():
-    proc = run_cli("engine", "gexx", "--p2-psia", "40", "--t2-degR", "300", "--pamb-psia", "0.5",
+    proc = cli("engine", "gexx", "--p2-psia", "40", "--t2-degR", "300", "--pamb-psia", "0.5",
                    "--at", "0", "pla=120", "bleed=0.3", "--until", "0.1", "--csv", "-")
     err = proc.stderr
     for text in ("pla = 120 exceeds the maximum 100", "p2 = 40 psia exceeds the maximum 36 psia",
@@ -29,7 +29,7 @@ def test_out_of_range_inputs_are_clamped_and_warned():
 
 
 def test_lever_clamped_mid_run_warns_once():
-    proc = run_cli("engine", "gexx", "--at", "0.04", "pla=60", "--at", "0.08", "pla=50",
+    proc = cli("engine", "gexx", "--at", "0.04", "pla=60", "--at", "0.08", "pla=50",
                    "--until", "0.1", "--csv", "-")
     assert proc.stderr.count("is below the minimum 70; set to 70") == 2   # one per distinct value
     rows = csv_rows(proc.stdout)
@@ -66,7 +66,7 @@ def edit(path, old, new):
 def test_malformed_engine_data_is_refused(tmp_path, file, old, new, expect):
     folder = copy_gexx(tmp_path)
     edit(folder / file, old, new)
-    proc = run_cli("engine", str(folder), check=False)
+    proc = cli("engine", str(folder), check=False)
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert str(folder / file) in proc.stderr
@@ -76,7 +76,7 @@ def test_malformed_engine_data_is_refused(tmp_path, file, old, new, expect):
 def test_missing_file_named(tmp_path):
     folder = copy_gexx(tmp_path)
     (folder / "turbine.toml").unlink()
-    proc = run_cli("engine", str(folder), check=False)
+    proc = cli("engine", str(folder), check=False)
     assert proc.returncode == 2 and "files.turbine" in proc.stderr and "not found" in proc.stderr
 
 
@@ -100,7 +100,7 @@ def test_missing_file_named(tmp_path):
     (["engine", "gexx", "--until", "ten"], "invalid float value"),
 ])
 def test_bad_options_exit_2_without_traceback(args, expect):
-    proc = run_cli(*args, check=False)
+    proc = cli(*args, check=False)
     assert proc.returncode == 2, proc.stderr
     assert "Traceback" not in proc.stderr
     assert expect in proc.stderr, proc.stderr
@@ -116,7 +116,7 @@ def test_bad_options_exit_2_without_traceback(args, expect):
     (["engine", "cf6-class", "--init", "time0"], "only the GEXX engine"),
 ])
 def test_more_bad_options(args, expect):
-    proc = run_cli(*args, check=False)
+    proc = cli(*args, check=False)
     assert proc.returncode == 2, proc.stderr
     assert "Traceback" not in proc.stderr and "Warning" not in proc.stderr
     assert expect in proc.stderr, proc.stderr
@@ -124,7 +124,7 @@ def test_more_bad_options(args, expect):
 
 
 def test_events_after_the_end_are_warned():
-    proc = run_cli("engine", "gexx", "--until", "1", "--at", "5", "pla=80")
+    proc = cli("engine", "gexx", "--until", "1", "--at", "5", "pla=80")
     assert "fall after the last step" in proc.stderr
 
 
@@ -146,7 +146,7 @@ def copy_cf6(tmp_path):
 def test_malformed_turbofan_data_is_refused(tmp_path, file, old, new, expect):
     folder = copy_cf6(tmp_path)
     edit(folder / file, old, new)
-    proc = run_cli("engine", str(folder), check=False)
+    proc = cli("engine", str(folder), check=False)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
     assert expect in proc.stderr, proc.stderr
 
@@ -156,5 +156,5 @@ def test_scaling_a_turbofan_is_refused_clearly(tmp_path):
     folder.mkdir()
     (folder / "engine.toml").write_text('kind = "scaled"\nname = "big"\nbase = "cf6-class"\n'
                                         'flow_factor = 1.2\n')
-    proc = run_cli("engine", str(folder), check=False)
+    proc = cli("engine", str(folder), check=False)
     assert proc.returncode == 2 and "sized from its own design data" in proc.stderr

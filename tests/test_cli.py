@@ -9,11 +9,11 @@ import sys
 
 import pytest
 
-from conftest import ROOT, csv_rows, run_cli
+from conftest import ROOT, csv_rows, cli
 
 
 def test_csv_rows_and_times():
-    proc = run_cli("engine", "gexx", "--dt", "0.01", "--until", "1", "--every", "5",
+    proc = cli("engine", "gexx", "--dt", "0.01", "--until", "1", "--every", "5",
                    "--at", "0", "throttle=1", "--at", "0.5", "throttle=0.5", "--csv", "-")
     rows = csv_rows(proc.stdout)
     assert [float(r["time_s"]) for r in rows] == pytest.approx([0.05 * k for k in range(21)])
@@ -32,7 +32,7 @@ def test_csv_rows_and_times():
 
 def test_summary_and_file_output(tmp_path):
     out = tmp_path / "run.csv"
-    proc = run_cli("engine", "gexx", "--alt-ft", "20000", "--mach", "0.6", "--until", "0.2",
+    proc = cli("engine", "gexx", "--alt-ft", "20000", "--mach", "0.6", "--until", "0.2",
                    "--csv", str(out))
     assert "20000 ft, M0.6" in proc.stdout and "thrust" in proc.stdout
     assert len(out.read_text().splitlines()) == 12
@@ -52,14 +52,18 @@ def test_readme_starts_with_two_commands_and_ci_runs_the_second():
     assert ci == [cmds[1]]
 
 
-def test_readme_first_command_runs_the_main_job():
+def test_readme_first_command_runs_the_main_job(tmp_path):
+    """The README's first command as written, run from a temporary folder (its outputs go to
+    logs/ there, not into the checkout's logs/ someone may be reading)."""
     cmd = readme_commands()[0].split()
-    assert cmd[0] == "python3"
-    proc = subprocess.run([sys.executable, *cmd[1:]], cwd=ROOT, capture_output=True, text=True,
-                          timeout=600, env=dict(os.environ))
+    assert cmd[0] == "python3" and cmd[1] == "scripts/dev.py"
+    proc = subprocess.run([sys.executable, str(ROOT / cmd[1]), *cmd[2:]], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=600, env=dict(os.environ))
     assert proc.returncode == 0, proc.stderr
     assert "420.0 s flown" in proc.stdout
-    rows = csv_rows((ROOT / "logs" / "b747p_cold_start_takeoff.csv").read_text())
+    assert "t = " in proc.stderr and "s flown of 420 s" in proc.stderr     # progress lines
+    assert len(list((tmp_path / "logs").glob("*_b747p_cold_start_takeoff.rrd"))) == 1
+    rows = csv_rows((tmp_path / "logs" / "b747p_cold_start_takeoff.csv").read_text())
     assert float(rows[-1]["time_s"]) == pytest.approx(420.0, abs=0.01)
     ph = "propulsion/engine[{}]/phase"
     assert all(float(rows[0][ph.format(i)]) == 0.0 for i in range(4))      # cold and dark
@@ -79,7 +83,7 @@ def test_readme_first_command_runs_the_main_job():
 
 def test_bench_reports_medians_and_machine():
     import json
-    proc = run_cli("bench", "--repeats", "3", "--steps", "100", "--json")
+    proc = cli("bench", "--repeats", "3", "--steps", "100", "--json")
     r = json.loads(proc.stdout)
     assert r["machine"] and r["repeats"] == 3
     assert r["jsbsim_b747_step_us"] > 0 and r["frame_us"]["aerothermo"] > 0
@@ -92,7 +96,7 @@ def test_bench_reports_medians_and_machine():
     # the readable table, printed from the same result
     import contextlib
     import io
-    from plugin.bench import print_table
+    from plugin.cli.bench import print_table
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
         print_table(r)

@@ -7,14 +7,14 @@ import re
 import jsbsim
 import pytest
 
-from conftest import ROOT, csv_rows, run_cli
+from conftest import ROOT, cli, csv_rows
 from plugin import bridge
 
 
-@pytest.fixture(scope="module")
-def takeoff_roll():
-    proc = run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--csv", "-")
-    return csv_rows(proc.stdout), proc.stderr
+@pytest.fixture
+def takeoff_roll(flights):
+    f = flights("b747p_takeoff_roll.xml", record=True)
+    return f.rows, f.stdout
 
 
 def stock_b747_vg_at(t_s: float) -> float:
@@ -56,7 +56,7 @@ def test_unknown_aircraft_is_refused(tmp_path):
     script = tmp_path / "s.xml"
     script.write_text('<runscript name="x"><use aircraft="C172" initialize="reset00"/>'
                       '<run start="0" end="1" dt="0.01"/></runscript>')
-    proc = run_cli("fly", "--no-rerun", str(script), check=False)
+    proc = cli("fly", "--no-rerun", str(script), check=False)
     assert proc.returncode == 2 and "is not one of the plug-in's aircraft" in proc.stderr
     assert "Traceback" not in proc.stderr
 
@@ -68,7 +68,7 @@ def test_icd_and_bridge_agree():
     tables = bridge.ENGINE_COMMANDS + bridge.ENGINE_OUTPUTS + (bridge.FORCE,) + bridge.SIMULATION \
         + bridge.AUTOPILOT \
         + bridge.FLIGHT_INPUTS + (bridge.TANK,)
-    assert documented == {t[0]: tuple(t[1:]) for t in tables}
+    assert documented == {t[0]: tuple(t[1:5]) for t in tables}
 
 
 def test_a_property_outside_the_icd_is_refused(tmp_path):
@@ -78,13 +78,13 @@ def test_a_property_outside_the_icd_is_refused(tmp_path):
                       '<event name="e"><condition>propulsion/engine[0]/n1 ge 50</condition>'
                       '<set name="propulsion/engine[1]/oil-pressure-psi" value="3"/></event>'
                       '</run></runscript>')
-    proc = run_cli("fly", "--no-rerun", str(script), check=False)
+    proc = cli("fly", "--no-rerun", str(script), check=False)
     assert proc.returncode == 2, proc.stderr
     assert "propulsion/engine[1]/oil-pressure-psi is not in the interface" in proc.stderr
 
 
 def test_accel_decel_scenario_prints_part60_times():
-    proc = run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_accel_decel.xml"))
+    proc = cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_accel_decel.xml"))
     out = proc.stdout
     for i in range(4):
         acc = re.search(rf"engine {i} acceleration at 5.00 s: thrust Ti ([\d.]+) s Tt ([\d.]+) s",
@@ -106,7 +106,7 @@ def test_set_running_in_flight_starts_balanced(tmp_path, ic):
                       '<run start="0" end="1.0" dt="0.008333333333333333"><event name="e">'
                       '<condition>simulation/sim-time-sec ge 0</condition>' + sets +
                       '</event></run></runscript>')
-    rows = csv_rows(run_cli("fly", "--no-rerun", str(script), "--csv", "-", "--quiet").stdout)
+    rows = csv_rows(cli("fly", "--no-rerun", str(script), "--csv", "-", "--quiet").stdout)
     for i in range(4):
         f0 = float(rows[0][f"propulsion/engine[{i}]/thrust-lbs"])
         f1 = float(rows[-1][f"propulsion/engine[{i}]/thrust-lbs"])
@@ -125,7 +125,7 @@ def test_trim_gives_hands_off_level_flight(tmp_path, ic, how):
                       '<condition>simulation/sim-time-sec ge 0</condition>' + sets +
                       '</event></run></runscript>')
     args = ["fly", "--no-rerun", str(script), "--csv", "-", "--quiet", "--every", "120"]
-    rows = csv_rows(run_cli(*(args + (["--trim"] if how == "option" else []))).stdout)
+    rows = csv_rows(cli(*(args + (["--trim"] if how == "option" else []))).stdout)
     h = [float(r["position/h-sl-ft"]) for r in rows]
     vc = [float(r["velocities/vc-kts"]) for r in rows]
     assert max(h) - min(h) < 100.0
@@ -135,7 +135,7 @@ def test_trim_gives_hands_off_level_flight(tmp_path, ic, how):
 
 
 def test_trim_on_the_ground_is_refused():
-    proc = run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--trim", check=False)
+    proc = cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--trim", check=False)
     assert proc.returncode == 2 and "on the ground" in proc.stderr
 
 
@@ -148,14 +148,14 @@ def test_trim_refuses_a_level_flight_the_engines_cannot_hold(tmp_path):
                       '<run start="0" end="1.0" dt="0.008333333333333333"><event name="e">'
                       '<condition>simulation/sim-time-sec ge 0</condition>' + sets +
                       '</event></run></runscript>')
-    proc = run_cli("fly", "--no-rerun", str(script), "--trim", check=False)
+    proc = cli("fly", "--no-rerun", str(script), "--trim", check=False)
     assert proc.returncode == 2 and "outside the engines' idle-to-maximum range" in proc.stderr
 
 
 def test_autopilot_holds_altitude_and_heading_with_an_engine_out():
     """The 5-minute hands-off hold at climb-10k with engine 0 shut down (windmilling): altitude
     within 300 ft, heading within 5 degrees of engagement."""
-    rows = csv_rows(run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_engine_out_hold.xml"),
+    rows = csv_rows(cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_engine_out_hold.xml"),
                             "--csv", "-", "--quiet", "--every", "120").stdout)
     assert float(rows[-1]["time_s"]) == pytest.approx(300.0, abs=0.05)
     assert float(rows[-1]["propulsion/engine[0]/phase"]) == 5.0       # engine 0 windmills
@@ -176,7 +176,7 @@ def test_autopilot_follows_new_setpoints(tmp_path):
     text = text.replace('end="300.0"', 'end="120.0"')
     script = tmp_path / "s.xml"
     script.write_text(text)
-    last = csv_rows(run_cli("fly", "--no-rerun", str(script), "--csv", "-", "--quiet", "--every", "120").stdout)[-1]
+    last = csv_rows(cli("fly", "--no-rerun", str(script), "--csv", "-", "--quiet", "--every", "120").stdout)[-1]
     assert float(last["attitude/psi-deg"]) == pytest.approx(170.0, abs=1.0)
     assert float(last["position/h-sl-ft"]) == pytest.approx(10500.0, abs=50.0)
 
@@ -184,7 +184,7 @@ def test_autopilot_follows_new_setpoints(tmp_path):
 def test_engine_cut_at_v1_yaws_toward_the_dead_engine_until_rudder():
     """Engine 0 (left outboard) cut at 140 kt: the heading falls (yaw to the left) until the
     rudder, 1.5 s later, stops and reverses the yaw; the take-off continues on three engines."""
-    rows = csv_rows(run_cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_engine_cut_v1.xml"),
+    rows = csv_rows(cli("fly", "--no-rerun", str(ROOT / "scripts" / "b747p_engine_cut_v1.xml"),
                             "--csv", "-", "--quiet", "--every", "12").stdout)
     t = [float(r["time_s"]) for r in rows]
     vc = [float(r["velocities/vc-kts"]) for r in rows]
@@ -208,7 +208,7 @@ def test_engine_cut_at_v1_yaws_toward_the_dead_engine_until_rudder():
 
 @pytest.mark.parametrize("model", ["aerothermo", "tf"])
 def test_inflight_shutdown_windmill_and_relight(model):
-    rows = csv_rows(run_cli("fly", "--no-rerun", "--model", model,
+    rows = csv_rows(cli("fly", "--no-rerun", "--model", model,
                             str(ROOT / "scripts" / "b747p_inflight_relight.xml"),
                             "--csv", "-", "--quiet", "--every", "60").stdout)
     ph = [float(r["propulsion/engine[2]/phase"]) for r in rows]
@@ -235,7 +235,7 @@ def test_an_engine_whose_tank_runs_dry_flames_out(tmp_path):
         '<set name="fcs/throttle-cmd-norm[0]" value="1"/>'
         '<set name="propulsion/tank[0]/contents-lbs" value="60"/>')
     script.write_text(text)
-    rows = csv_rows(run_cli("fly", "--no-rerun", str(script), "--csv", "-", "--quiet",
+    rows = csv_rows(cli("fly", "--no-rerun", str(script), "--csv", "-", "--quiet",
                             "--every", "12").stdout)
     last = rows[-1]
     assert float(last["propulsion/engine[0]/phase"]) in (5.0, 6.0)      # windmill / rundown
@@ -252,7 +252,7 @@ def test_cold_start_take_off_with_tf_engines():
     """The README's main job with --model tf: below idle the TF engines integrate torques on
     their tables; all four start in sequence (run within 70 s of their starter), the aircraft
     takes off and climbs."""
-    rows = csv_rows(run_cli("fly", "--no-rerun", "--model", "tf",
+    rows = csv_rows(cli("fly", "--no-rerun", "--model", "tf",
                             str(ROOT / "scripts" / "b747p_cold_start_takeoff.xml"), "--csv", "-",
                             "--quiet", "--every", "120").stdout)
     t = [float(r["time_s"]) for r in rows]
@@ -264,3 +264,112 @@ def test_cold_start_take_off_with_tf_engines():
         assert float(rows[-1][f"propulsion/engine[{i}]/model"]) == 1.0
         t_starter = t_run
     assert float(rows[-1]["position/h-sl-ft"]) > 1000.0
+
+
+# ---------------------------------------------------------------------- the frame's fixes
+
+def flight_script(tmp_path, ic: str, events: str, end: float = 1.0, name: str = "s.xml") -> str:
+    script = tmp_path / name
+    script.write_text(f'<runscript name="x"><use aircraft="B747P" initialize="{ic}"/>'
+                      f'<run start="0" end="{end}" dt="0.008333333333333333">{events}'
+                      '</run></runscript>')
+    return str(script)
+
+
+RUNNING = "".join(f'<set name="propulsion/engine[{i}]/set-running" value="1"/>' for i in range(4))
+
+
+def test_fuel_starvation_refuel_and_relight(flights):
+    """scripts/b747p_fuel_starvation_relight.xml: engine 2's feed tank is left with 30 lb at 10 s;
+    the engine flames out when they are burnt (fuel lever still open) and windmills; no fuel is
+    drawn from the empty tank; refilled at 60 s, the engine relights with ignition and starter at
+    70 s and goes back to the thrust of its lever."""
+    f = flights("b747p_fuel_starvation_relight.xml", every=12)
+    rows = f.rows
+    t = [float(r["time_s"]) for r in rows]
+    ph = [float(r["propulsion/engine[2]/phase"]) for r in rows]
+    seq = [p for i, p in enumerate(ph) if i == 0 or p != ph[i - 1]]
+    assert seq == [4.0, 5.0, 2.0, 3.0, 4.0], seq    # run, windmill, lightoff, start, run
+    t_out = next(ti for ti, p in zip(t, ph) if p == 5.0)
+    assert 10.0 < t_out < 60.0
+    dt = t[1] - t[0]
+    i10 = next(i for i, ti in enumerate(t) if ti >= 10.0 + 1e-6)
+    i_out = t.index(t_out)
+    burnt = sum(float(r["propulsion/engine[2]/fuel-flow-rate-pps"]) for r in rows[i10:i_out]) * dt
+    assert burnt == pytest.approx(30.0, rel=0.05)
+    starved = [r for r, ti in zip(rows, t) if t_out + 1.0 <= ti < 60.0]
+    assert all(float(r["propulsion/engine[2]/fuel-flow-pph"]) == 0.0 for r in starved)
+    assert "feed tank 2 empty" in f.stderr and "feed tank 2 has fuel again" in f.stderr
+    t_back = next(ti for ti, p in zip(t, ph) if ti > 70.0 and p == 4.0)
+    assert t_back - 70.0 < 60.0
+    assert float(rows[-1]["propulsion/engine[2]/thrust-lbs"]) == pytest.approx(
+        float(rows[-1]["propulsion/engine[1]/thrust-lbs"]), rel=0.05)
+    h = [float(r["position/h-sl-ft"]) for r in rows if float(r["time_s"]) >= 1.0]
+    assert max(abs(v - 10000.0) for v in h) < 300.0
+
+
+def test_trim_and_autopilot_engaged_in_the_same_event(tmp_path):
+    """simulation/plugin-trim and both autopilot modes in one event at t = 0: the trim is done
+    with the autopilot held off, then the autopilot flies level from there."""
+    ev = ('<event name="e"><condition>simulation/sim-time-sec ge 0</condition>' + RUNNING
+          + '<set name="simulation/plugin-trim" value="1"/><set name="ap/altitude-hold" value="1"/>'
+          '<set name="ap/heading-hold" value="1"/></event>')
+    res = cli("fly", "--no-rerun", flight_script(tmp_path, "climb-10k", ev, end=30.0), "--csv",
+              "-", "--quiet", "--every", "120")
+    rows = csv_rows(res.stdout)
+    h = [float(r["position/h-sl-ft"]) for r in rows]
+    psi = [float(r["attitude/psi-deg"]) for r in rows]
+    assert max(abs(v - h[0]) for v in h) < 50.0
+    assert max(psi) - min(psi) < 1.0
+    assert 40.0 < float(rows[-1]["propulsion/engine[0]/n1"]) < 100.0
+
+
+@pytest.mark.parametrize("events,expect", [
+    ('<event name="e"><condition>simulation/sim-time-sec ge 0</condition>'
+     '<set name="fcs/throtle-cmd-norm[1]" value="1"/></event>', "fcs/throtle-cmd-norm[1]"),
+    ('<event name="e"><condition>simulation/sim-time-secs ge 0</condition>'
+     '<set name="fcs/throttle-cmd-norm[1]" value="1"/></event>', "simulation/sim-time-secs"),
+])
+def test_a_script_naming_an_undefined_property_is_one_line(tmp_path, events, expect):
+    res = cli("fly", "--no-rerun", flight_script(tmp_path, "reset00", events), check=False)
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1, res.stderr
+    assert expect in res.stderr
+
+
+def test_an_initial_condition_that_does_not_exist_is_one_line(tmp_path):
+    res = cli("fly", "--no-rerun", flight_script(tmp_path, "no-such-ic", ""), check=False)
+    assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1, res.stderr
+    assert "JSBSim" in res.stderr and "no-such-ic" in res.stderr
+
+
+@pytest.mark.parametrize("opt", ["--every", "--record-every"])
+def test_zero_frame_divisors_are_refused(opt):
+    res = cli("fly", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), opt, "0", check=False)
+    assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1
+    assert f"{opt} 0: must be 1 or more" in res.stderr
+
+
+def test_out_of_range_script_values_are_warned_once_naming_the_property(tmp_path):
+    ev = ('<event name="e"><condition>simulation/sim-time-sec ge 0</condition>'
+          '<set name="propulsion/engine[0]/set-running" value="7"/>'
+          '<set name="propulsion/engine[1]/set-running" value="1"/>'
+          '<set name="propulsion/engine[2]/set-running" value="1"/>'
+          '<set name="propulsion/engine[3]/set-running" value="1"/>'
+          '<set name="fcs/throttle-cmd-norm[1]" value="5"/>'
+          '<set name="fcs/throttle-cmd-norm[2]" value="-1"/></event>')
+    res = cli("fly", "--no-rerun", flight_script(tmp_path, "reset00", ev), "--csv", "-", "--quiet")
+    err = res.stderr
+    assert err.count("fcs/throttle-cmd-norm[1] = 5 is outside 0..1; used as 1") == 1, err
+    assert err.count("fcs/throttle-cmd-norm[2] = -1 is outside 0..1; used as 0") == 1, err
+    assert err.count("propulsion/engine[0]/set-running = 7 is outside 0 or 1") == 1, err
+    last = csv_rows(res.stdout)[-1]
+    assert float(last["propulsion/engine[1]/n1"]) > float(last["propulsion/engine[2]/n1"]) + 30.0
+
+
+def test_a_recording_path_in_a_missing_folder_is_refused(tmp_path):
+    target = tmp_path / "no" / "such" / "x.rrd"
+    res = cli("fly", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--rerun", str(target),
+              check=False)
+    assert res.returncode == 2 and "does not exist" in res.stderr
+    assert not (tmp_path / "no").exists()

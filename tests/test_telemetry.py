@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from conftest import ROOT, csv_rows, run_cli
+from conftest import ROOT, cli
 from plugin.telemetry import ENGINE_SERIES
 
 
@@ -26,13 +26,10 @@ def seconds(series) -> list[float]:
     return [t.total_seconds() if hasattr(t, "total_seconds") else t / 1e9 for t in series]
 
 
-@pytest.fixture(scope="module")
-def roll(tmp_path_factory):
-    d = tmp_path_factory.mktemp("rec")
-    rrd = d / "roll.rrd"
-    proc = run_cli("fly", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--rerun", str(rrd),
-                   "--csv", str(d / "roll.csv"), "--every", "4")
-    return rrd, csv_rows((d / "roll.csv").read_text()), proc
+@pytest.fixture
+def roll(flights):
+    f = flights("b747p_takeoff_roll.xml", record=True)       # the flight test_fly uses too
+    return f.rrd, f.rows, f
 
 
 def test_recording_path_is_printed(roll):
@@ -85,32 +82,39 @@ def test_blueprint_is_stored(roll):
 
 
 def test_unwritable_recording_path_warns_and_flies(tmp_path):
-    proc = run_cli("fly", str(ROOT / "scripts" / "b747p_takeoff_roll.xml"), "--rerun",
-                   "/proc/no-such-dir/x.rrd")
-    assert "warning: recording to /proc/no-such-dir/x.rrd failed" in proc.stderr
-    assert "30.0 s flown" in proc.stdout and "recording:" not in proc.stdout
+    script = tmp_path / "short.xml"
+    script.write_text((ROOT / "scripts" / "b747p_takeoff_roll.xml").read_text()
+                      .replace('end="30.0"', 'end="2.0"'))
+    proc = cli("fly", str(script), "--rerun", "/proc/x.rrd")     # a folder nobody can write
+    assert "warning: recording to /proc/x.rrd failed" in proc.stderr
+    assert "2.0 s flown" in proc.stdout and "recording:" not in proc.stdout
 
 
 def test_interrupted_flight_leaves_a_readable_recording(tmp_path):
+    """Ctrl-C in the middle of a flight: exit status 130, and the recording holds every traced
+    frame up to the interrupt (30 Hz over the time flown), none lost."""
+    import re
     rrd = tmp_path / "cut.rrd"
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     proc = subprocess.Popen([sys.executable, "-m", "plugin", "fly",
                              str(ROOT / "scripts" / "b747p_engine_out_hold.xml"), "--rerun",
-                             str(rrd)], cwd=ROOT, env=env, stdout=subprocess.PIPE,
+                             str(rrd)], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 60
-    while time.time() < deadline and (not rrd.exists() or rrd.stat().st_size < 200_000):
+    while time.time() < deadline and (not rrd.exists() or rrd.stat().st_size < 20_000):
         time.sleep(0.2)
+    time.sleep(2.0)                                  # a few seconds of flight, unflushed
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
-    assert "(interrupted)" in out
+    flown = float(re.search(r"([\d.]+) s flown, \d+ frames \(interrupted\)", out).group(1))
+    assert 1.0 < flown < 300.0
     df = read_back(rrd, "/engines/0/**")
-    assert len(df) > 100
+    assert len(df) >= 30.0 * flown - 2
 
 
 def test_view_refuses_a_missing_file():
-    proc = run_cli("view", "/no/such/file.rrd", check=False)
+    proc = cli("view", "/no/such/file.rrd", check=False)
     assert proc.returncode == 2 and "no such recording" in proc.stderr
 
 

@@ -1,7 +1,8 @@
 """`python -m plugin bench`: costs on this host, medians of repeats measured in one run.
 
-Stock JSBSim B747 step (its four built-in engines); a B747P frame with four plug-in engines
-(JSBSim step, bridge and engines together); each engine model alone through slams.
+Stock JSBSim B747 step (its four built-in engines); the B747P frame that `fly` flies
+(plugin/app.py: bridge, four plug-in engines, the rest, JSBSim's step), split per layer; each
+engine model alone through slams and in each regime below idle.
 """
 
 from __future__ import annotations
@@ -11,13 +12,18 @@ import os
 import platform
 import statistics
 import time
-from dataclasses import replace
+
+from ..interfaces import engine_inputs, with_command, with_lever
+from ..units import P_SL_PSIA, T_SL_DEGR
 
 
 def add_parser(sub) -> None:
     ap = sub.add_parser("bench", help="measure step and frame costs on this machine")
     ap.add_argument("--repeats", type=int, default=5, help="timed repeats (default 5, at least 3)")
     ap.add_argument("--steps", type=int, default=2400, help="steps per repeat (default 2400)")
+    ap.add_argument("--regime-s", type=float, default=1.0, dest="regime_scale",
+                    help="scale of the regime scenarios' durations (default 1: a 70 s start, "
+                         "a 60 s rundown, a 40 s windmill; smaller for a quick check)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.set_defaults(func=main)
 
@@ -49,16 +55,16 @@ def engine_alone(name: str, steps: int, repeats: int,
                  model: str = "aerothermo") -> tuple[list[float], dict]:
     """µs per step of one engine through lever slams (every 10 s of simulated time)."""
     import numpy as np
-    from .engines import load_engine
-    from .interfaces import EngineInputs
+    from ..engines import load_engine
     m = load_engine(name, model=model)
     dt = m.p.native_dt_s
     lo, hi = m.lever_range
-    inp = EngineInputs(lo, 14.696 * m.p.inlet_recovery, 518.67, 14.696)
+    inp = engine_inputs(lo, P_SL_PSIA * m.p.inlet_recovery, T_SL_DEGR, P_SL_PSIA)
     t0 = time.perf_counter()
     s0, _ = m.initial_state(inp)
     t_init = time.perf_counter() - t0
-    levers = (replace(inp, lever=hi), replace(inp, lever=lo))
+    levers = (with_lever(inp, hi), with_lever(inp, lo))
+    stats_ok = m.capabilities.balance_stats
     period = max(1, int(round(10.0 / dt)))
     stats = {"passes": [], "residual": []}
 
@@ -66,7 +72,7 @@ def engine_alone(name: str, steps: int, repeats: int,
         s = s0
         for k in range(n):
             s, o = m.step(s, levers[(k // period) % 2], dt)
-            if hasattr(o, "residual_max") and o.phase == "run":
+            if stats_ok and o.phase == "run":
                 stats["passes"].append(o.passes)
                 stats["residual"].append(o.residual_max)
 
@@ -83,15 +89,15 @@ def engine_alone(name: str, steps: int, repeats: int,
     return us, info
 
 
-def engine_regimes(name: str, repeats: int, model: str = "aerothermo") -> dict:
+def engine_regimes(name: str, repeats: int, model: str = "aerothermo",
+                   scale: float = 1.0) -> dict:
     """Median µs per step in each regime of one engine at its native step: a ground start from
     rest (crank, lightoff, start, run at idle), a rundown after cutoff, a windmill at 35,000 ft /
     M0.8. Each scenario is flown repeats times; a step counts towards the phase it ends in."""
-    from .atmosphere import flight_condition
-    from .engines import load_engine
-    from .interfaces import EngineInputs
+    from ..atmosphere import flight_condition
+    from ..engines import load_engine
     m = load_engine(name, model=model)
-    if not hasattr(m, "low"):
+    if not m.capabilities.low_speed:
         return {}
     dt = m.p.native_dt_s
     lo, _ = m.lever_range
@@ -104,7 +110,7 @@ def engine_regimes(name: str, repeats: int, model: str = "aerothermo") -> dict:
             t = k * dt
             for te, kv in events:
                 if te <= t < te + dt:
-                    inp = replace(inp, **kv)
+                    inp = with_command(inp, **kv)
             t0 = time.perf_counter()
             s, o = m.step(s, inp, dt)
             per.setdefault(o.phase, []).append(time.perf_counter() - t0)
@@ -112,27 +118,20 @@ def engine_regimes(name: str, repeats: int, model: str = "aerothermo") -> dict:
             costs.setdefault(ph, []).append(statistics.median(v))
 
     fc = flight_condition(35000.0, 0.8, 0.0, m.p.inlet_recovery)
-    sls = EngineInputs(lo, 14.696 * m.p.inlet_recovery, 518.67, 14.696)
-    alt = EngineInputs(lo, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s)
+    sls = engine_inputs(lo, P_SL_PSIA * m.p.inlet_recovery, T_SL_DEGR, P_SL_PSIA)
+    alt = engine_inputs(lo, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach)
+    k = max(0.05, scale)
     for _ in range(repeats):
-        fly(replace(sls, cutoff=True, starter=True, ignition=True), False,
-            [(10.0, dict(cutoff=False))], 70.0)
-        fly(sls, True, [(1.0, dict(cutoff=True))], 60.0)
-        fly(alt, True, [(0.5, dict(cutoff=True))], 40.0)
+        fly(with_command(sls, cutoff=True, starter=True, ignition=True), False,
+            [(10.0 * k, dict(cutoff=False))], 70.0 * k)
+        fly(sls, True, [(1.0, dict(cutoff=True))], max(2.0, 60.0 * k))
+        fly(alt, True, [(0.5, dict(cutoff=True))], max(2.0, 40.0 * k))
     return {ph: 1e6 * statistics.median(v) for ph, v in costs.items()}
 
 
 def stock_b747_step(steps: int, repeats: int) -> list[float]:
-    os.environ.setdefault("JSBSIM_DEBUG", "0")
-    import jsbsim
-    fdm = jsbsim.FGFDMExec(None, None)
-    fdm.set_debug_level(0)
-    fdm.load_model("B747")
-    fdm.load_ic("reset00", True)
-    fdm.run_ic()
-    fdm["propulsion/set-running"] = -1
-    for i in range(4):
-        fdm[f"fcs/throttle-cmd-norm[{i}]"] = 1.0
+    from ..bridge import stock_b747
+    fdm = stock_b747(1.0)
 
     def run(n):
         for _ in range(n):
@@ -141,75 +140,63 @@ def stock_b747_step(steps: int, repeats: int) -> list[float]:
     return _median_us(run, steps, repeats)
 
 
+BENCH_SCRIPT = """<?xml version="1.0"?>
+<runscript name="bench: B747P on the runway at take-off throttle">
+  <use aircraft="B747P" initialize="reset00"/>
+  <run start="0.0" end="100000.0" dt="0.008333333333333333">
+    <event name="engines">
+      <condition>simulation/sim-time-sec ge 0.0</condition>
+      <set name="propulsion/engine[0]/set-running" value="1"/>
+      <set name="propulsion/engine[1]/set-running" value="1"/>
+      <set name="propulsion/engine[2]/set-running" value="1"/>
+      <set name="propulsion/engine[3]/set-running" value="1"/>
+      <set name="fcs/throttle-cmd-norm[0]" value="1"/>
+      <set name="fcs/throttle-cmd-norm[1]" value="1"/>
+      <set name="fcs/throttle-cmd-norm[2]" value="1"/>
+      <set name="fcs/throttle-cmd-norm[3]" value="1"/>
+    </event>
+  </run>
+</runscript>
+"""
+LAYERS = ("bridge_s", "engines_s", "rest_s", "jsbsim_s")
+
+
 def plugin_frame(steps: int, repeats: int, record: bool = False,
-                 model: str = "aerothermo") -> list[float]:
-    """A B747P frame on the runway at take-off throttle: JSBSim step, bridge, four engines
-    (and, with record, the Rerun recording at fly's default rate, to a temporary file)."""
-    os.environ.setdefault("JSBSIM_DEBUG", "0")
-    import jsbsim
-    from .atmosphere import engine_face
-    from .bridge import Bridge
-    from .engines import REPO_ROOT, load_engine
-    from .fly import load_installation
-    from .interfaces import EngineInputs
-    inst = load_installation("B747P")
-    by_type = {t: load_engine(t, model=model) for t in set(inst.engine_types)}
-    models = [by_type[t] for t in inst.engine_types]     # one model per type, as fly's
-    fdm = jsbsim.FGFDMExec(str(REPO_ROOT), None)
-    fdm.set_debug_level(0)
-    bridge = Bridge(fdm, list(inst.feed_tanks))
-    fdm.load_model("B747P")
-    fdm.load_ic("reset00", True)
-    fdm.run_ic()
-    bridge.after_load()
-    dt = fdm.get_delta_t()
+                 model: str = "aerothermo") -> tuple[list[float], dict]:
+    """fly's own frame (plugin/app.py) for the B747P on the runway at take-off throttle, with
+    the recording at fly's default rate to a temporary file when `record`: µs per frame of each
+    repeat, and the median µs per frame of each layer over all timed frames."""
+    import tempfile
+    from pathlib import Path
+    from ..app import Flight, FlightOptions
+    with tempfile.TemporaryDirectory() as tmp:
+        script = Path(tmp) / "bench.xml"
+        script.write_text(BENCH_SCRIPT)
+        flight = Flight.open(script, FlightOptions(model=model, report=lambda m: None,
+                                                   warn=lambda m: None))
+        if record:
+            from ..telemetry import RecordingSink
+            flight.add_sink(RecordingSink(Path(tmp) / "bench.rrd", flight.prop.n))
 
-    from .fly import _inputs
-    fc0 = bridge.flight_condition()
-    p2, t2 = engine_face(fc0[0], fc0[1], fc0[2], models[0].p.inlet_recovery)
-    states = [m.initial_state(EngineInputs(1.0, p2, t2, fc0[0], fc0[3]))[0] for m in models]
-    recorder = None
-    if record:
-        import tempfile
-        from pathlib import Path
-        from .telemetry import Recorder
-        tmp = tempfile.mkdtemp()
-        recorder = Recorder(Path(tmp) / "bench.rrd", len(models))
-    frame = [0]
-
-    def run(n):            # the frame of fly's loop: flight condition once, then each engine
-        for _ in range(n):
-            fc = bridge.flight_condition()
-            for i, m in enumerate(models):
-                _, cutoff, starter, ign, _ = bridge.commands(i)
-                inp = _inputs(m, fc, 1.0, cutoff, starter, ign)
-                states[i], o = m.step(states[i], inp, dt)
-                bridge.write(i, o, 0 if model == "aerothermo" else 1)
-                bridge.burn(i, o.fuel_flow_pph / 3600.0 * dt)
-            frame[0] += 1
-            if recorder is not None and frame[0] % 4 == 0:
-                vals = [[node.get_double_value() for node in e.outputs[:3]]
-                        + [e.outputs[4].get_double_value(), e.outputs[5].get_double_value(),
-                           e.outputs[7].get_double_value(), e.outputs[8].get_double_value()]
-                        for e in bridge.engines]
-                vg, vc, h, psi, r, _ = bridge.aircraft_state()
-                recorder.frame(fdm.get_sim_time(), vals, (h, vc, psi, r, bridge.fuel_total_lbs()))
-            if recorder is not None:
-                recorder.cost_of_frame(fdm.get_sim_time(), 0.0)
-            fdm.run()
-    run(50)
-    out = _median_us(run, max(200, steps // 4), repeats)
-    if recorder is not None:
-        recorder.close()
-    return out
+        def run(n):
+            for _ in range(n):
+                flight.frame()
+        run(50)
+        k0 = len(flight.costs)
+        out = _median_us(run, max(200, steps // 4), repeats)
+        timed = flight.costs[k0:]
+        flight.close()
+    layers = {k[:-2]: 1e6 * statistics.median(getattr(c, k) for c in timed) for k in LAYERS}
+    return out, layers
 
 
 def main(args) -> int:
     repeats = max(3, args.repeats)
     stock = statistics.median(stock_b747_step(args.steps * 4, repeats))
-    frame = statistics.median(plugin_frame(args.steps, repeats))
-    frame_rec = statistics.median(plugin_frame(args.steps, repeats, record=True))
-    frame_tf = statistics.median(plugin_frame(args.steps, repeats, model="tf"))
+    us_at, layers_at = plugin_frame(args.steps, repeats)
+    us_rec, _ = plugin_frame(args.steps, repeats, record=True)
+    us_tf, layers_tf = plugin_frame(args.steps, repeats, model="tf")
+    frame, frame_rec, frame_tf = (statistics.median(v) for v in (us_at, us_rec, us_tf))
     engines = {}
     infos = {}
     for name, model in (("gexx", "aerothermo"), ("cf6-class", "aerothermo"), ("cf6-class", "tf")):
@@ -217,12 +204,13 @@ def main(args) -> int:
         engines[f"{name}/{model}"] = statistics.median(us)
         if model == "aerothermo":
             infos[name] = info
-    regimes = {f"{name}/{model}": engine_regimes(name, repeats, model)
+    regimes = {f"{name}/{model}": engine_regimes(name, repeats, model, args.regime_scale)
                for name, model in (("gexx", "aerothermo"), ("cf6-class", "aerothermo"),
                                    ("cf6-class", "tf"))}
     result = {"machine": machine(), "repeats": repeats, "jsbsim_b747_step_us": stock,
               "engine_regime_step_us": regimes,
               "frame_us": {"aerothermo": frame, "tf": frame_tf},
+              "frame_layers_us": {"aerothermo": layers_at, "tf": layers_tf},
               "frame_recording_us": frame_rec,
               "recording_overhead_pct": 100.0 * (frame_rec / frame - 1.0),
               "engine_step_us": engines, "engine_details": infos}
@@ -248,6 +236,10 @@ def print_table(result: dict) -> None:
           "noise is about 10 %)")
     print(f"  B747P frame, four cf6-class TF engines:          {frame_tf:8.1f} us "
           f"{frame_tf / stock:6.1f} x")
+    for model, lay in result["frame_layers_us"].items():
+        print(f"    {model} frame per layer (medians, us): " + ", ".join(
+            f"{k} {v:.1f}" for k, v in lay.items())
+            + f"; the plug-in's own {lay['bridge'] + lay['engines'] + lay['rest']:.1f}")
     for k, v in result["engine_step_us"].items():
         print(f"  {k} engine step alone:{'':>{21 - len(k)}} {v:8.1f} us {v / stock:6.1f} x")
     steps = result["engine_step_us"]

@@ -6,13 +6,13 @@ import csv
 import math
 import sys
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
-from .atmosphere import flight_condition
-from .config import ConfigError
-from .engines import load_engine
-from .interfaces import EngineInputs
-from .units import T_SL_DEGR, P_SL_PSIA, degR_to_degC
+from ..atmosphere import flight_condition
+from ..engines import load_engine
+from ..interfaces import EngineInputs, engine_inputs, outputs, with_command, with_lever
+from ..units import T_SL_DEGR, P_SL_PSIA, degR_to_degC
+from .common import UsageError, Warnings, fmt, guarded
 
 # Columns every engine writes; each model adds its own (model.extra_columns, output attributes).
 COMMON_COLUMNS = ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct", "thrust_lbf",
@@ -20,10 +20,6 @@ COMMON_COLUMNS = ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct",
                   "pamb_psia")
 KEYS = ("pla", "throttle", "bleed", "offtake", "cutoff", "starter", "ignition", "start_air_psia")
 SWITCHES = ("cutoff", "starter", "ignition")
-
-
-class UsageError(Exception):
-    """Bad option or input: reported in one line, exit status 2."""
 
 
 def add_parser(sub) -> None:
@@ -103,46 +99,33 @@ def ambient_inputs(args, model) -> tuple[EngineInputs, str]:
         for name, v in (("--p2-psia", p2), ("--t2-degR", t2), ("--pamb-psia", pamb)):
             if not (math.isfinite(v) and v > 0):
                 raise UsageError(f"{name} must be a positive number, got {v}")
-        return EngineInputs(0.0, p2, t2, pamb, 0.0), \
+        return engine_inputs(0.0, p2, t2, pamb, 0.0), \
             f"P2 {p2:.3f} psia, T2 {t2:.2f} degR, Pamb {pamb:.3f} psia"
     try:
         fc = flight_condition(args.alt_ft or 0.0, args.mach or 0.0, args.disa_degR or 0.0,
                               model.p.inlet_recovery)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    return EngineInputs(0.0, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s), \
+    return engine_inputs(0.0, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach), \
         (f"{fc.alt_ft:g} ft, M{fc.mach:g}, ISA{fc.disa_degR:+g} degR: P2 {fc.p2_psia:.3f} psia, "
          f"T2 {fc.t2_degR:.2f} degR, Pamb {fc.pamb_psia:.3f} psia")
 
 
-def apply(model, inp: EngineInputs, ev: Event) -> EngineInputs:
+def apply(model, inp: EngineInputs, ev: Event, warn) -> EngineInputs:
     if ev.key == "pla":
-        return replace(inp, lever=ev.value)
+        return with_lever(inp, ev.value)
     if ev.key == "throttle":
-        return replace(inp, lever=model.lever_from_throttle(min(max(ev.value, 0.0), 1.0))) \
-            if 0.0 <= ev.value <= 1.0 else _warn_throttle(model, inp, ev)
+        v = min(max(ev.value, 0.0), 1.0)
+        if v != ev.value:
+            warn(f"throttle = {ev.value:g} is outside 0..1; set to {v:g}")
+        return with_lever(inp, model.lever_from_throttle(v))
     if ev.key == "bleed":
-        return replace(inp, bleed_frac=ev.value)
+        return inp._replace(loads=inp.loads._replace(bleed_frac=ev.value))
     if ev.key == "offtake":
-        return replace(inp, offtake_hp=ev.value)
+        return inp._replace(loads=inp.loads._replace(offtake_hp=ev.value))
     if ev.key == "start_air_psia":
-        return replace(inp, start_air_psia=ev.value)
-    return replace(inp, **{ev.key: ev.value != 0.0})      # the switches
-
-
-def _warn_throttle(model, inp, ev):
-    v = min(max(ev.value, 0.0), 1.0)
-    warn(f"throttle = {ev.value:g} is outside 0..1; set to {v:g}")
-    return replace(inp, lever=model.lever_from_throttle(v))
-
-
-_warned: set[str] = set()
-
-
-def warn(msg: str) -> None:
-    if msg not in _warned:
-        _warned.add(msg)
-        print(f"warning: {msg}", file=sys.stderr)
+        return inp._replace(supply=inp.supply._replace(start_air_psia=ev.value))
+    return with_command(inp, **{ev.key: ev.value != 0.0})      # the switches
 
 
 def columns(model) -> tuple[str, ...]:
@@ -150,30 +133,21 @@ def columns(model) -> tuple[str, ...]:
 
 
 def row(model, t: float, inp: EngineInputs, o) -> list:
-    tsfc = o.fuel_flow_pph / o.thrust_lbf if o.thrust_lbf > 1e-6 else float("nan")
-    return [t, inp.lever, model.throttle_from_lever(inp.lever), o.phase, o.n1_pct, o.n2_pct,
-            o.thrust_lbf, o.fuel_flow_pph, o.egt_degR, tsfc, inp.p2_psia, inp.t2_degR,
-            inp.pamb_psia] + [getattr(o, c) for c in model.extra_columns]
+    """One CSV row: the common outputs, then the model's own detail columns."""
+    lever = inp.command.lever
+    fc = inp.flight
+    return [t, lever, model.throttle_from_lever(lever), o.phase, o.n1_pct, o.n2_pct,
+            o.thrust_lbf, o.fuel_flow_pph, o.egt_degR, tsfc(o), fc.p2_psia, fc.t2_degR,
+            fc.pamb_psia] + [getattr(o.detail, c) for c in model.extra_columns]
 
 
-def fmt(v) -> str:
-    if isinstance(v, bool):
-        return str(int(v))
-    return f"{v:.9g}" if isinstance(v, float) else str(v)
-
-
-def guarded(run):
-    """A command's main: bad input and bad data are one line on stderr and exit status 2."""
-    def main(args) -> int:
-        try:
-            return run(args)
-        except (UsageError, ConfigError) as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
-    return main
+def tsfc(o) -> float:
+    """Fuel flow per net thrust, lb/(lbf h); nan where the net thrust is not positive."""
+    return o.fuel_flow_pph / o.thrust_lbf if o.thrust_lbf > 1e-6 else float("nan")
 
 
 def run(args) -> int:
+    warn = Warnings()
     if (args.budget_ms is not None) != (args.model == "auto"):
         raise UsageError("--model auto and --budget-ms go together")
     model = load_engine(args.engine, model="aerothermo" if args.model == "auto" else args.model)
@@ -184,13 +158,13 @@ def run(args) -> int:
         raise UsageError(f"--until {args.until}: must be between 0 and 1e6 s")
     if args.every < 1:
         raise UsageError(f"--every {args.every}: must be 1 or more")
-    low_speed = hasattr(model, "low")          # the engine has its regimes below idle
+    low_speed = model.capabilities.low_speed   # the engine has its regimes below idle
     if args.init == "off" and not low_speed:
         raise UsageError(f"--init off: {model.p.name} has no low-speed data (lowspeed.toml): "
                          "an engine at rest needs its start, windmill and rundown regimes")
     events = parse_events(args.at)
     for ev in events:
-        if ev.key == "offtake" and not model.takes_offtake:
+        if ev.key == "offtake" and not model.capabilities.offtake:
             raise UsageError(f"--at {ev.time_s:g} offtake: {model.p.name} has no shaft power "
                              "offtake input (its accessory load is fixed)")
         if ev.key in SWITCHES and ev.value not in (0.0, 1.0):
@@ -204,31 +178,34 @@ def run(args) -> int:
                              "low-speed data (lowspeed.toml): no start, shutdown or windmill")
     base, where = ambient_inputs(args, model)
     if args.model == "auto":
-        from .propulsion import Propulsion
+        from ..propulsion import Propulsion
         try:
-            prop = Propulsion([args.engine], "auto", args.budget_ms,
+            prop = Propulsion([args.engine], None, "auto", args.budget_ms,
                               report=lambda m: print(m, file=sys.stderr))
-            prop.calibrate([clamp(model, replace(base, lever=model.lever_default))], dt)
+            prop.inputs[0] = clamp(model, with_lever(base, model.lever_default), warn)
+            prop.calibrate(dt)
         except ValueError as exc:
             raise UsageError(str(exc)) from None
         model = prop.engine(0)
     # at rest the fuel lever is at cutoff until an event opens it
-    inp = replace(base, lever=model.lever_default, cutoff=args.init == "off")
+    inp = with_command(base, lever=model.lever_default, cutoff=args.init == "off")
     # events at or before the first step's start set the initial condition
     pending = list(events)
     while pending and pending[0].time_s - dt / 2 <= 0.0:
-        inp = apply(model, inp, pending.pop(0))
-    inp = clamp(model, inp)
+        inp = apply(model, inp, pending.pop(0), warn)
+    inp = clamp(model, inp, warn)
     try:
         if args.init == "time0":
-            if not hasattr(model, "time0_state"):
+            if not model.capabilities.time0:
                 raise UsageError("--init time0: only the GEXX engine has the seed's TIME0 balance")
-            if abs(inp.p2_psia - P_SL_PSIA) > 0.01 or abs(inp.t2_degR - T_SL_DEGR) > 0.1:
+            if abs(inp.flight.p2_psia - P_SL_PSIA) > 0.01 \
+                    or abs(inp.flight.t2_degR - T_SL_DEGR) > 0.1:
                 warn("--init time0 uses the seed's sea-level static guess tables; away from sea "
                      "level it starts off balance (use --init running)")
-            state, out = model.time0_state(inp)
+            state, d = model.time0_state(inp)
         else:
-            state, out = model.initial_state(inp, running=args.init != "off")
+            state, d = model.initial_state(inp, running=args.init != "off")
+        out = outputs(d)
     except (RuntimeError, ValueError, ZeroDivisionError, OverflowError) as exc:
         raise UsageError(f"no steady state at this condition: {exc}") from None
 
@@ -259,11 +236,12 @@ def run(args) -> int:
         t_start = (k - 1) * dt
         changed = False
         while pending and pending[0].time_s - dt / 2 <= t_start + 1e-12:
-            inp = apply(model, inp, pending.pop(0))
+            inp = apply(model, inp, pending.pop(0), warn)
             changed = True
         if changed:
-            inp = clamp(model, inp)
-        state, out = model.step(state, inp, dt)
+            inp = clamp(model, inp, warn)
+        state, d = model.step(state, inp, dt)
+        out = outputs(d)
         peak_n = max(peak_n, out.n1_pct)
         if writer is not None and k % args.every == 0:
             writer.writerow([fmt(v) for v in row(model, k * dt, inp, out)])
@@ -276,7 +254,7 @@ def run(args) -> int:
     return 0
 
 
-def clamp(model, inp: EngineInputs) -> EngineInputs:
+def clamp(model, inp: EngineInputs, warn) -> EngineInputs:
     out, msgs = model.clamp_inputs(inp)
     for m in msgs:
         warn(m)
@@ -285,11 +263,12 @@ def clamp(model, inp: EngineInputs) -> EngineInputs:
 
 def summary(fh, model, where, dt, n_steps, wall, first, last, peak_n, csv_path) -> None:
     def line(label, o):
-        tsfc = o.fuel_flow_pph / o.thrust_lbf if o.thrust_lbf > 1e-6 else float("nan")
+        sfc = tsfc(o)
+        sfc_text = f"TSFC {sfc:.3f} lb/(lbf h)" if sfc == sfc else "TSFC - (net thrust <= 0)"
         speeds = (f"N {o.n1_pct:6.2f} %" if model.spools == 1
                   else f"N1 {o.n1_pct:6.2f} %  N2 {o.n2_pct:6.2f} %")
         return (f"  {label:<8} {speeds}  thrust {o.thrust_lbf:8.1f} lbf  "
-                f"fuel {o.fuel_flow_pph:7.1f} pph  TSFC {tsfc:.3f} lb/(lbf h)  "
+                f"fuel {o.fuel_flow_pph:7.1f} pph  {sfc_text}  "
                 f"EGT {degR_to_degC(o.egt_degR):6.1f} C  P3 {o.p3_psia:6.2f} psia")
     print(f"{model.p.name}: {where}", file=fh)
     print(f"  {n_steps} steps of {dt:g} s in {wall:.2f} s wall"

@@ -1,0 +1,225 @@
+"""The frame loop: the one place that wires JSBSim (through the bridge), the propulsion and the
+sinks (CSV, recording, metrics) together. `fly` and `bench` both run exactly this frame.
+
+One frame:
+  read the commands, the flight condition and the feed tanks once        (bridge)
+  step every engine, fuel drawn, starvation recomputed, forces           (propulsion)
+  write every output, the forces and the tanks once                      (bridge)
+  model choice, events, sinks fed from the outputs themselves            (the rest)
+  JSBSim's own step                                                      (jsbsim)
+Its cost is measured per layer: bridge, engines, the rest, jsbsim.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+from .bridge import Bridge, read_script, unknown_plugin_properties
+from .config import ConfigError
+from .installation import Installation, load_installation
+from .paths import data_root
+from .propulsion import Propulsion
+
+
+class FrameCost(NamedTuple):
+    """Seconds of one frame spent in each layer."""
+    bridge_s: float
+    engines_s: float
+    rest_s: float
+    jsbsim_s: float
+
+    @property
+    def plugin_s(self) -> float:
+        """The plug-in's own work (everything but JSBSim's step)."""
+        return self.bridge_s + self.engines_s + self.rest_s
+
+
+@dataclass
+class FlightOptions:
+    model: str | None = None           # None: the installation's [propulsion] model
+    budget_ms: float | None = None
+    trim: bool = False                 # also asked by simulation/plugin-trim in the script
+    realtime: bool = False
+    slow_hook: object = None           # test hook: (sim time s) -> extra seconds per AT step
+    report: object = print             # where the propulsion's messages go (model choice)
+    warn: object = print               # warnings (values out of range), said once each
+
+
+class Flight:
+    """A runscript flown with the plug-in's engines. Build it with `Flight.open`, add sinks,
+    then call `frame()` until it returns False (or `run()`)."""
+
+    def __init__(self, script: Path, inst: Installation, bridge: Bridge, prop: Propulsion,
+                 realtime: bool = False) -> None:
+        self.script = script
+        self.inst = inst
+        self.bridge = bridge
+        self.prop = prop
+        self.dt_s = bridge.dt_s
+        self.realtime = realtime
+        self.sinks: list = []
+        self.costs: list[FrameCost] = []
+        self.frames = 0
+        self.t_s = bridge.sim_time()
+        self.controls = bridge.all_controls()
+        self.trimmed = False
+        self.events: list[tuple[float, str]] = []     # this frame's events (sinks read them)
+        self.propulsion_events: list[tuple[float, str]] = []   # of which the propulsion's own
+        self._n_prop_events = 0
+        self._last_cmd = list(self.controls)
+        self._last_phase = [o.phase for o in prop.outs]
+        self._last_ap = bridge.ap_modes()
+        self._aircraft = None
+        self._wall0 = time.perf_counter()
+        self._sim0 = self.t_s
+
+    # ------------------------------------------------------------- set-up
+    @classmethod
+    def open(cls, script: Path, opts: FlightOptions) -> "Flight":
+        """Load the runscript in JSBSim, apply its events at t = 0, trim if asked, start the
+        engines (running or at rest as set-running says)."""
+        script = Path(script).resolve()
+        if not script.is_file():
+            raise ConfigError(f"{script}: no such runscript")
+        info = read_script(script)
+        inst = load_installation(info.aircraft)
+        model = opts.model or inst.model
+        budget = opts.budget_ms if opts.budget_ms is not None else inst.budget_ms
+        if opts.budget_ms is not None and model != "auto":
+            raise ConfigError("--budget-ms goes with --model auto")
+        unknown = unknown_plugin_properties(info.properties, len(inst.engine_types))
+        if unknown:
+            raise ConfigError(f"{script}: property {unknown[0]} is not in the interface "
+                              "(docs/ICD.md lists the plug-in's properties)")
+        try:
+            prop = Propulsion(list(inst.engine_types), list(inst.feed_tanks), model,
+                              budget if model == "auto" else None, report=opts.report,
+                              slow_hook=opts.slow_hook)
+        except ValueError as exc:
+            raise ConfigError(str(exc)) from None
+        bridge = Bridge.load(script, data_root(), list(inst.feed_tanks), info, warn=opts.warn)
+        bridge.run()                       # the script's events at t = 0 are applied here
+        trim = opts.trim or bridge.trim_requested()
+        if trim:
+            from .trim import TrimError, trim_for_level_flight
+            try:
+                trim_for_level_flight(bridge, prop)
+            except TrimError as exc:
+                raise ConfigError(f"trim: {exc}") from None
+        running = [bridge.set_running(i) for i in range(prop.n)]
+        controls = bridge.all_controls()
+        try:
+            prop.start(bridge.ambient(), controls, running, bridge.feed_contents())
+            if prop.mode == "auto":
+                prop.calibrate(bridge.dt_s)      # the models may change: start again
+                prop.start(bridge.ambient(), controls, running, bridge.feed_contents())
+        except ValueError as exc:
+            raise ConfigError(str(exc)) from None
+        bridge.write(prop.outs, prop.codes(), prop.forces_lbf)
+        flight = cls(script, inst, bridge, prop, opts.realtime)
+        flight.trimmed = trim
+        flight.end_s = info.end_s
+        flight.running_at_start = running
+        return flight
+
+    def add_sink(self, sink) -> None:
+        """A sink has frame(flight) and close(); begin(flight) if it has one is called now."""
+        if hasattr(sink, "begin"):
+            sink.begin(self)
+        self.sinks.append(sink)
+
+    # ------------------------------------------------------------- the frame
+    def frame(self) -> bool:
+        """One frame; False when the runscript has ended."""
+        b, prop = self.bridge, self.prop
+        t0 = time.perf_counter()
+        t = self.t_s
+        b.latch_autopilot()
+        amb = b.ambient()
+        controls = b.all_controls()
+        tanks = b.feed_contents()
+        t1 = time.perf_counter()
+        left = prop.step(t, self.dt_s, amb, controls, tanks)
+        t2 = time.perf_counter()
+        b.write(prop.outs, prop.codes(), prop.forces_lbf)
+        if left is not None:
+            b.set_feed_contents(left)
+        t3 = time.perf_counter()
+        self.frames += 1
+        self.controls = controls
+        self._aircraft = None
+        prop.watch(t, t2 - t1, self.dt_s)
+        self._find_events(t, controls)
+        for s in self.sinks:
+            s.frame(self)
+        if self.realtime:
+            lag = (t - self._sim0) - (time.perf_counter() - self._wall0)
+            if lag > 0:
+                time.sleep(lag)
+        t4 = time.perf_counter()
+        more = b.run()
+        t5 = time.perf_counter()
+        self.costs.append(FrameCost((t1 - t0) + (t3 - t2), t2 - t1, t4 - t3, t5 - t4))
+        self.t_s = b.sim_time()
+        return more
+
+    def aircraft(self) -> tuple[float, ...]:
+        """The aircraft's state this frame (JSBSim's outputs, read once when a sink asks)."""
+        if self._aircraft is None:
+            self._aircraft = self.bridge.aircraft_state() + (self.bridge.fuel_total_lbs(),)
+        return self._aircraft
+
+    def _find_events(self, t: float, controls) -> None:
+        """Commands, regimes, autopilot modes and the propulsion's own events of this frame."""
+        prop = self.prop
+        self.propulsion_events = prop.events[self._n_prop_events:]
+        self._n_prop_events = len(prop.events)
+        ev = self.events = list(self.propulsion_events)
+        for i, c in enumerate(controls):
+            last = self._last_cmd[i]
+            if c == last:
+                pass
+            else:
+                moved = abs(c.throttle_norm - last.throttle_norm) >= 0.05
+                if moved:
+                    ev.append((t, f"engine {i}: throttle {last.throttle_norm:.2f} -> "
+                                  f"{c.throttle_norm:.2f}"))
+                for name, was, now in zip(("fuel cutoff", "starter", "ignition"), last[1:],
+                                          c[1:]):
+                    if was != now:
+                        ev.append((t, f"engine {i}: {name} {'on' if now else 'off'}"))
+                if moved or c[1:] != last[1:]:
+                    self._last_cmd[i] = c
+            ph = prop.outs[i].phase
+            if ph != self._last_phase[i]:
+                ev.append((t, f"engine {i}: {self._last_phase[i]} -> {ph}"))
+                self._last_phase[i] = ph
+        ap = self.bridge.ap_modes()
+        if ap != self._last_ap:
+            for name, was, now in zip(("altitude hold", "heading hold"), self._last_ap, ap):
+                if was != now:
+                    ev.append((t, f"autopilot {name} {'engaged' if now >= 0.5 else 'off'}"))
+            self._last_ap = ap
+
+    # ------------------------------------------------------------- the whole flight
+    def run(self, progress=None) -> bool:
+        """Fly to the runscript's end; progress(flight) after every frame if given. Returns
+        True when the flight ended, False when interrupted (Ctrl-C): the sinks are closed
+        either way, so nothing recorded is lost."""
+        try:
+            while self.frame():
+                if progress is not None:
+                    progress(self)
+            return True
+        except KeyboardInterrupt:
+            return False
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        for s in self.sinks:
+            s.close()
+        self.sinks = []

@@ -1,0 +1,49 @@
+"""aircraft/<AC>/installation.toml: which engine type sits at which position, the JSBSim tank each
+engine burns from, and the propulsion's model choice (a fixed model, or by frame budget)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from .config import ConfigError, Section, open_section
+from .paths import aircraft_dir
+
+MODEL_CHOICES = ("aerothermo", "tf", "auto")
+
+
+@dataclass(frozen=True)
+class Installation:
+    aircraft: str
+    engine_types: tuple[str, ...]
+    feed_tanks: tuple[int, ...]
+    model: str = "aerothermo"         # [propulsion] model: aerothermo, tf or auto
+    budget_ms: float | None = None    # [propulsion] budget_ms: engine work per frame (auto)
+
+
+def load_installation(aircraft: str) -> Installation:
+    root = aircraft_dir()
+    path = root / aircraft / "installation.toml"
+    if not path.is_file():
+        have = sorted(d.name for d in root.iterdir() if (d / "installation.toml").is_file()) \
+            if root.is_dir() else []
+        raise ConfigError(f"aircraft '{aircraft}' is not one of the plug-in's aircraft "
+                          f"({', '.join(have) or 'none'}): no {path}")
+    top = open_section(path)
+    engines = top.data.get("engine")
+    if not isinstance(engines, list) or not engines:
+        raise top.fail("engine", "expected one [[engine]] table per engine position")
+    types, tanks = [], []
+    for k, e in enumerate(engines):
+        sec = Section(path, e, f"engine[{k}].")
+        types.append(sec.take_str("type"))
+        tanks.append(int(sec.take_float("feed_tank", 0, 100)))
+        sec.finish()
+    top._used.add("engine")
+    model, budget = "aerothermo", None
+    if top.has("propulsion"):
+        ps = top.section("propulsion")
+        model = ps.take_str("model", MODEL_CHOICES)
+        budget = ps.take_float("budget_ms", 0.001, 1000.0) if ps.has("budget_ms") else None
+        ps.finish()
+    top.finish()
+    return Installation(aircraft, tuple(types), tuple(tanks), model, budget)

@@ -1,0 +1,59 @@
+"""Response metrics of a flight, computed from the engines' outputs frame by frame.
+
+14 CFR Part 60 Appendix A (1.f.1, 1.f.2): after a throttle slam (a change of 0.3 or more within one
+frame), Ti and Tt, the times from the lever movement to 10 % and to 90 % of the change of thrust
+and of N1, the change taken up to the next slam or the end of the run.
+"""
+
+from __future__ import annotations
+
+SLAM_THROTTLE = 0.3
+
+
+def response_times(t0: float, pts: list[tuple], k: int) -> tuple[float, float] | None:
+    """(Ti, Tt) of series k of pts [(t, y0, y1, ...)] after a lever movement at t0, against
+    the change from the first to the last point; None when nothing changed."""
+    y0, y1 = pts[0][k], pts[-1][k]
+    if abs(y1 - y0) < 1e-9:
+        return None
+    frac = [(p[0], (p[k] - y0) / (y1 - y0)) for p in pts]
+    ti = next(t for t, f in frac if f >= 0.1) - t0
+    tt = next(t for t, f in frac if f >= 0.9) - t0
+    return ti, tt
+
+
+class SlamLog:
+    """Throttle slams of every engine and the response after each (a flight sink)."""
+
+    def __init__(self, n: int) -> None:
+        self.prev = [None] * n
+        self.runs: list[list] = [[] for _ in range(n)]   # per engine: [t0, up, [(t, F, N1)...]]
+
+    def record(self, i: int, t: float, thr: float, thrust: float, n1: float) -> None:
+        if self.prev[i] is not None and abs(thr - self.prev[i][0]) >= SLAM_THROTTLE:
+            self.runs[i].append([t, thr > self.prev[i][0], [(t, self.prev[i][1],
+                                                            self.prev[i][2])]])
+        self.prev[i] = (thr, thrust, n1)
+        if self.runs[i]:
+            self.runs[i][-1][2].append((t, thrust, n1))
+
+    def frame(self, flight) -> None:
+        t = flight.t_s
+        for i, (c, o) in enumerate(zip(flight.controls, flight.prop.outs)):
+            self.record(i, t, c.throttle_norm, o.thrust_lbf, o.n1_pct)
+
+    def close(self) -> None:
+        pass
+
+    def report(self) -> list[str]:
+        lines = []
+        for i, runs in enumerate(self.runs):
+            for t0, up, pts in runs:
+                words = []
+                for k, name in ((1, "thrust"), (2, "N1")):
+                    r = response_times(t0, pts, k)
+                    if r is not None:
+                        words.append(f"{name} Ti {r[0]:.2f} s Tt {r[1]:.2f} s")
+                lines.append(f"  engine {i} {'acceleration' if up else 'deceleration'} at "
+                             f"{t0:.2f} s: " + ", ".join(words))
+        return lines
