@@ -12,6 +12,8 @@ import hashlib
 import os
 import subprocess
 import sys
+import threading
+import time
 import venv
 from pathlib import Path
 
@@ -20,8 +22,8 @@ VENV = ROOT / ".venv"
 PY = VENV / ("Scripts/python.exe" if os.name == "nt" else "bin/python")
 STAMP = VENV / ".installed"
 
-MAIN_JOB = ["-m", "plugin", "fly", "scripts/b747p_cold_start_takeoff.xml", "--csv",
-            "logs/b747p_cold_start_takeoff.csv", "--every", "12"]
+MAIN_JOB = ["-m", "plugin", "fly", str(ROOT / "scripts" / "b747p_cold_start_takeoff.xml"),
+            "--csv", "logs/b747p_cold_start_takeoff.csv", "--every", "12"]
 
 
 def ensure_env() -> None:
@@ -33,10 +35,39 @@ def ensure_env() -> None:
     if not PY.is_file():
         print(f"creating {VENV}", flush=True)
         venv.EnvBuilder(with_pip=True).create(VENV)
-    print("installing the package and its dependencies (first run only)", flush=True)
-    subprocess.run([str(PY), "-m", "pip", "install", "--disable-pip-version-check", "-q",
-                    "-e", f"{ROOT}[test]"], check=True)
+    print("installing the package and its dependencies jsbsim, numpy, pymavlink, rerun-sdk, "
+          "pytest (first run only, about 30 s)", flush=True)
+    pip_install(["-e", f"{ROOT}[test]"])
     STAMP.write_text(want)
+
+
+def pip_install(args: list[str]) -> None:
+    """pip install, showing one line per package and, when pip is silent, a line every 5 s."""
+    proc = subprocess.Popen([str(PY), "-m", "pip", "install", "--disable-pip-version-check",
+                             "--progress-bar", "off", *args],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    t0 = time.monotonic()
+    last = [t0]                      # when pip or the heartbeat last printed
+    done = threading.Event()
+
+    def heartbeat() -> None:
+        while not done.wait(1.0):
+            if time.monotonic() - last[0] >= 5.0:
+                print(f"  ... still installing ({time.monotonic() - t0:.0f} s)", flush=True)
+                last[0] = time.monotonic()
+
+    threading.Thread(target=heartbeat, daemon=True).start()
+    tail: list[str] = []
+    for line in proc.stdout:
+        tail = (tail + [line])[-40:]
+        if line.startswith(("Collecting", "Building", "Installing", "Successfully", "ERROR")):
+            print("  " + line.rstrip(), flush=True)
+            last[0] = time.monotonic()
+    rc = proc.wait()
+    done.set()
+    if rc != 0:
+        sys.stdout.write("".join(tail))
+        sys.exit(f"pip install failed (exit status {rc})")
 
 
 def main(argv: list[str]) -> int:
@@ -45,11 +76,14 @@ def main(argv: list[str]) -> int:
         print(__doc__)
         return 2
     ensure_env()
-    os.chdir(ROOT)
-    (ROOT / "logs").mkdir(exist_ok=True)
-    if what == "run":
+    if what == "run":        # outputs go to logs/ of the current folder (the repository root)
+        Path("logs").mkdir(exist_ok=True)
+        print("flying the main job next: python -m plugin fly "
+              "scripts/b747p_cold_start_takeoff.xml (about 40 s; a progress line every 5 s)",
+              flush=True)
         cmd = [str(PY), *MAIN_JOB]
     else:
+        os.chdir(ROOT)
         cmd = [str(PY), "-m", "pytest", "-q", *argv[1:]]
     return subprocess.run(cmd).returncode
 
