@@ -17,10 +17,13 @@ MODELS = ("aerothermo", "tf")
 
 
 def resolve_engine_dir(name_or_path: str | Path) -> Path:
-    """An engine folder: a name under engines/ or a path to a folder holding engine.toml."""
+    """An engine folder: a name under engines/ or a path to a folder holding engine.toml. A
+    plain name (no folder separator) is looked up under engines/ first, so that a folder of the
+    same name where the command runs does not take its place."""
     p = Path(name_or_path)
     root = engines_dir()
-    for cand in (p, root / str(name_or_path)):
+    plain = len(p.parts) == 1 and not p.is_absolute()
+    for cand in ((root / p, p) if plain else (p,)):
         if (cand / "engine.toml").is_file():
             return cand.resolve()
     names = sorted(d.name for d in root.iterdir() if (d / "engine.toml").is_file()) \

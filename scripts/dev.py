@@ -84,7 +84,8 @@ def main(argv: list[str]) -> int:
         cmd = [str(PY), *MAIN_JOB]
     else:
         os.chdir(ROOT)
-        cmd = [str(PY), "-m", "pytest", "-q", *argv[1:]]
+        # one worker per core; tests sharing a flight stay on one worker (xdist_group)
+        cmd = [str(PY), "-m", "pytest", "-q", "-n", "auto", "--dist", "loadgroup", *argv[1:]]
     return subprocess.run(cmd).returncode
 
 

@@ -11,6 +11,8 @@ import pytest
 
 from conftest import ROOT
 
+pytestmark = pytest.mark.slow          # flies JSBSim (the integration part)
+
 RATE_HZ = 120
 
 

@@ -52,6 +52,7 @@ def test_readme_starts_with_two_commands_and_ci_runs_the_second():
     assert ci == [cmds[1]]
 
 
+@pytest.mark.slow
 def test_readme_first_command_runs_the_main_job(tmp_path):
     """The README's first command as written, run from a temporary folder (its outputs go to
     logs/ there, not into the checkout's logs/ someone may be reading)."""
@@ -81,14 +82,20 @@ def test_readme_first_command_runs_the_main_job(tmp_path):
     assert float(last["velocities/vg-fps"]) > 250.0
 
 
+@pytest.mark.slow
 def test_bench_reports_medians_and_machine():
     import json
-    proc = cli("bench", "--repeats", "3", "--steps", "100", "--json")
+    proc = cli("bench", "--repeats", "3", "--steps", "100", "--regime-s", "0.6", "--json")
     r = json.loads(proc.stdout)
     assert r["machine"] and r["repeats"] == 3
     assert r["jsbsim_b747_step_us"] > 0 and r["frame_us"]["aerothermo"] > 0
     assert set(r["engine_step_us"]) == {"gexx/aerothermo", "cf6-class/aerothermo", "cf6-class/tf"}
     assert r["frame_us"]["tf"] > 0
+    for model in ("aerothermo", "tf"):           # fly's own frame, split per layer
+        lay = r["frame_layers_us"][model]
+        assert set(lay) == {"bridge", "engines", "rest", "jsbsim"} and all(v > 0 for v in
+                                                                            lay.values())
+        assert lay["engines"] > lay["bridge"]
     assert r["engine_details"]["cf6-class"]["passes"] == 3
     # below idle the TF engine's regimes are timed too (its table-based torque integration)
     assert {"crank", "start", "run", "windmill", "rundown"} <= \
@@ -103,9 +110,10 @@ def test_bench_reports_medians_and_machine():
     table = buf.getvalue()
     assert "machine:" in table and "stock JSBSim B747 step" in table and " x" in table
     assert "four cf6-class TF engines" in table and "per regime" in table
-    assert "TF step / aerothermo step" in table
+    assert "TF step / aerothermo step" in table and "frame per layer" in table
 
 
+@pytest.mark.slow
 def test_table_a3_plot_script(tmp_path):
     out = tmp_path / "a3.svg"
     proc = subprocess.run([sys.executable, str(ROOT / "scripts" / "plot_table_a3.py"), str(out)],

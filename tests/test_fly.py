@@ -8,6 +8,8 @@ import jsbsim
 import pytest
 
 from conftest import ROOT, cli, csv_rows
+
+pytestmark = pytest.mark.slow          # flies JSBSim (the integration part)
 from plugin import bridge
 
 
@@ -29,6 +31,7 @@ def stock_b747_vg_at(t_s: float) -> float:
     return fdm["velocities/vg-fps"]
 
 
+@pytest.mark.xdist_group("takeoff_roll")   # shares one flight
 def test_take_off_roll_against_the_stock_b747(takeoff_roll):
     rows, report = takeoff_roll
     last = rows[-1]
@@ -41,6 +44,7 @@ def test_take_off_roll_against_the_stock_b747(takeoff_roll):
     assert "engine work median" in report
 
 
+@pytest.mark.xdist_group("takeoff_roll")   # shares one flight
 def test_fuel_drawn_equals_the_integral_of_fuel_flow(takeoff_roll):
     rows, _ = takeoff_roll
     dt = float(rows[1]["time_s"]) - float(rows[0]["time_s"])

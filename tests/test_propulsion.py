@@ -7,6 +7,8 @@ import pytest
 
 from conftest import ROOT, cli, csv_rows
 
+pytestmark = pytest.mark.slow          # flies JSBSim (the integration part)
+
 RATED_LBF = 58000.0
 
 

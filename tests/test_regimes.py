@@ -160,6 +160,7 @@ def test_windmill_bounded_in_a_dive(engine):
 
 @pytest.mark.parametrize("alt,mach,starter,relights", [
     (20000, 0.75, False, True), (35000, 0.45, False, False), (15000, 0.45, True, True)])
+@pytest.mark.slow
 def test_relight(engine, alt, mach, starter, relights):
     cmd = ["cutoff=0", "ignition=1"] + (["starter=1"] if starter else [])
     rows = fly(engine, "--at", "0", *ENGINES[engine]["idle"], "--at", "0.5", "cutoff=1",
@@ -176,6 +177,7 @@ def test_relight(engine, alt, mach, starter, relights):
         assert after[-1]["phase"] == "lightoff"
 
 
+@pytest.mark.slow
 def test_parameter_sweep_is_finite(engine):
     """Starts at rest over a grid of start-air pressures, altitudes and Mach numbers, and shut-
     downs from idle there: every output finite, no exception (the model never raises)."""
@@ -201,6 +203,7 @@ def test_parameter_sweep_is_finite(engine):
                     assert all(math.isfinite(v) for v in vals), (alt, mach, air, k, o)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["aerothermo", "tf"])
 def test_a_dry_tank_is_a_cutoff(engine, model):
     """No fuel from the feed tank (supply.fuel False) with the fuel lever open behaves exactly as

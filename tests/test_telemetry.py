@@ -12,6 +12,8 @@ import time
 import pytest
 
 from conftest import ROOT, cli
+
+pytestmark = pytest.mark.slow          # flies JSBSim (the integration part)
 from plugin.telemetry import ENGINE_SERIES
 
 
@@ -32,11 +34,13 @@ def roll(flights):
     return f.rrd, f.rows, f
 
 
+@pytest.mark.xdist_group("takeoff_roll")   # shares one flight
 def test_recording_path_is_printed(roll):
     rrd, _, proc = roll
     assert f"recording: {rrd}" in proc.stdout and rrd.stat().st_size > 0
 
 
+@pytest.mark.xdist_group("takeoff_roll")   # shares one flight
 def test_every_engine_series_equals_the_csv(roll):
     rrd, rows, _ = roll
     csv_at = {round(float(r["time_s"]), 6): r for r in rows}
@@ -60,6 +64,7 @@ def test_every_engine_series_equals_the_csv(roll):
         assert matched >= 7 * 890
 
 
+@pytest.mark.xdist_group("takeoff_roll")   # shares one flight
 def test_aircraft_and_frame_series_and_events(roll):
     rrd, _, _ = roll
     df = read_back(rrd, "/aircraft/**")
@@ -72,6 +77,7 @@ def test_aircraft_and_frame_series_and_events(roll):
         assert f"engine {i}: running at throttle 1.00" in texts
 
 
+@pytest.mark.xdist_group("takeoff_roll")   # shares one flight
 def test_blueprint_is_stored(roll):
     rrd, _, _ = roll
     out = subprocess.run([str(ROOT / ".venv" / "bin" / "rerun"), "rrd", "print", "-v", str(rrd)],
@@ -118,6 +124,7 @@ def test_view_refuses_a_missing_file():
     assert proc.returncode == 2 and "no such recording" in proc.stderr
 
 
+@pytest.mark.xdist_group("takeoff_roll")   # shares one flight
 def test_frame_cost_is_recorded_every_frame(roll):
     rrd, _, _ = roll
     df = read_back(rrd, "/frame/**")

@@ -42,6 +42,7 @@ def steady_pair_agrees(at, tf, inp, speeds=0.02, egt=0.02, fuel=0.02, thrust=0.0
     assert abs(b.thrust_lbf - a.thrust_lbf) <= thrust * max(abs(a.thrust_lbf), 0.1 * RATED_LBF)
 
 
+@pytest.mark.slow
 def test_committed_data_is_what_the_generator_makes(models):
     """One grid node regenerated from the aerothermo model equals the committed tf.toml's."""
     from plugin.tf.generate import ALT_FT, FIELDS, MACH, _node
@@ -182,6 +183,7 @@ def test_sub_idle_tables_reproduce_the_low_speed_gas_path(models):
     assert np.isfinite(tables.values).all()
 
 
+@pytest.mark.slow
 def test_start_windmill_rundown_and_relight_against_the_aerothermo_engine():
     """Below idle the TF engine integrates torques from its tables: a ground start reaches idle
     within 10 % of the aerothermo start's time, the rundown to 5 % N2 within 15 %, windmill
@@ -219,6 +221,7 @@ def test_start_windmill_rundown_and_relight_against_the_aerothermo_engine():
     assert rows[-1]["phase"] == "run"
 
 
+@pytest.mark.slow
 def test_fly_with_tf_engines_matches_the_aerothermo_take_off_roll():
     script = str(ROOT / "scripts" / "b747p_takeoff_roll.xml")
     runs = {}
@@ -232,6 +235,7 @@ def test_fly_with_tf_engines_matches_the_aerothermo_take_off_roll():
     assert vg["tf"] == pytest.approx(vg["aerothermo"], rel=0.02)
 
 
+@pytest.mark.slow
 def test_tf_generate_writes_a_loadable_file(tmp_path, models):
     """The generator's command line on a small grid, into a copy of the engine folder: a file with
     its provenance that the TF model loads and flies (the full grid takes about a minute; the
@@ -255,6 +259,7 @@ def test_tf_generate_writes_a_loadable_file(tmp_path, models):
     assert bad.returncode == 2 and "at least two increasing" in bad.stderr
 
 
+@pytest.mark.slow
 def test_comparison_plot_script(tmp_path):
     """scripts/plot_tf_vs_aerothermo.py draws both engines' traces in six panels."""
     import subprocess

@@ -114,6 +114,7 @@ ENVELOPE = list(itertools.product((0.0, 15000.0, 30000.0, 41000.0), (0.0, 0.45, 
                                   (-30.0, 0.0, 30.0), (0.0, 0.5, 1.0)))
 
 
+@pytest.mark.slow
 def test_steady_state_anywhere(fan):
     worst = 0.0
     for alt, mach, disa, thr in ENVELOPE:
