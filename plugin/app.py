@@ -12,6 +12,7 @@ Its cost is measured per layer: bridge, engines, the rest, jsbsim.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,8 +21,12 @@ from typing import NamedTuple
 from .bridge import Bridge, read_script, unknown_plugin_properties
 from .config import ConfigError
 from .installation import Installation, load_installation
+from .interfaces import Sink
 from .paths import data_root
 from .propulsion import Propulsion
+
+
+_NONE: tuple = ()
 
 
 class FrameCost(NamedTuple):
@@ -35,6 +40,45 @@ class FrameCost(NamedTuple):
     def plugin_s(self) -> float:
         """The plug-in's own work (everything but JSBSim's step)."""
         return self.bridge_s + self.engines_s + self.rest_s
+
+
+class CostStats:
+    """Frame costs per layer over a whole flight without keeping every frame (a flight may last
+    hours): counts in log-spaced bins 1 % wide from 0.1 us to 10 s, so percentiles come within
+    1 %."""
+
+    LO_S = 1e-7
+    PER_DECADE = 232                     # 10 ** (1 / 232) = 1.0100
+    N_BINS = 8 * PER_DECADE
+
+    def __init__(self) -> None:
+        self.reset()
+
+    def reset(self) -> None:
+        self.counts = {k: [0] * self.N_BINS for k in FrameCost._fields}
+        self.n = 0
+
+    def _bin(self, v: float) -> int:
+        if v <= self.LO_S:
+            return 0
+        return min(self.N_BINS - 1, int(math.log10(v / self.LO_S) * self.PER_DECADE))
+
+    def add(self, c: FrameCost) -> None:
+        for k, v in zip(FrameCost._fields, c):
+            self.counts[k][self._bin(v)] += 1
+        self.n += 1
+
+    def percentile_s(self, layer: str, q: float) -> float:
+        """The q-th percentile (0..100) of a layer's cost, s (the bin's geometric centre)."""
+        if not self.n:
+            return math.nan
+        want = q / 100.0 * (self.n - 1)
+        seen = 0
+        for b, c in enumerate(self.counts[layer]):
+            seen += c
+            if seen > want:
+                return self.LO_S * 10.0 ** ((b + 0.5) / self.PER_DECADE)
+        return math.nan
 
 
 @dataclass
@@ -61,9 +105,11 @@ class Flight:
         self.dt_s = bridge.dt_s
         self.realtime = realtime
         self.sinks: list = []
-        self.costs: list[FrameCost] = []
+        self.cost_stats = CostStats()
+        self.last_cost: FrameCost | None = None     # the previous frame's (its time: last_t_s)
         self.frames = 0
         self.t_s = bridge.sim_time()
+        self.last_t_s = self.t_s
         self.controls = bridge.all_controls()
         self.trimmed = False
         self.events: list[tuple[float, str]] = []     # this frame's events (sinks read them)
@@ -71,7 +117,7 @@ class Flight:
         self._n_prop_events = 0
         self._last_cmd = list(self.controls)
         self._last_phase = [o.phase for o in prop.outs]
-        self._last_ap = bridge.ap_modes()
+        self._last_ap = self.ap_modes = bridge.ap_modes()
         self._aircraft = None
         self._wall0 = time.perf_counter()
         self._sim0 = self.t_s
@@ -87,17 +133,15 @@ class Flight:
         info = read_script(script)
         inst = load_installation(info.aircraft)
         model = opts.model or inst.model
-        budget = opts.budget_ms if opts.budget_ms is not None else inst.budget_ms
-        if opts.budget_ms is not None and model != "auto":
-            raise ConfigError("--budget-ms goes with --model auto")
+        budget = opts.budget_ms if opts.budget_ms is not None else \
+            (inst.budget_ms if model == "auto" else None)   # the installation's, for auto
         unknown = unknown_plugin_properties(info.properties, len(inst.engine_types))
         if unknown:
             raise ConfigError(f"{script}: property {unknown[0]} is not in the interface "
                               "(docs/ICD.md lists the plug-in's properties)")
         try:
-            prop = Propulsion(list(inst.engine_types), list(inst.feed_tanks), model,
-                              budget if model == "auto" else None, report=opts.report,
-                              slow_hook=opts.slow_hook)
+            prop = Propulsion(list(inst.engine_types), list(inst.feed_tanks), model, budget,
+                              report=opts.report, slow_hook=opts.slow_hook, warn=opts.warn)
         except ValueError as exc:
             raise ConfigError(str(exc)) from None
         bridge = Bridge.load(script, data_root(), list(inst.feed_tanks), info, warn=opts.warn)
@@ -125,10 +169,8 @@ class Flight:
         flight.running_at_start = running
         return flight
 
-    def add_sink(self, sink) -> None:
-        """A sink has frame(flight) and close(); begin(flight) if it has one is called now."""
-        if hasattr(sink, "begin"):
-            sink.begin(self)
+    def add_sink(self, sink: "Sink") -> None:
+        sink.begin(self)
         self.sinks.append(sink)
 
     # ------------------------------------------------------------- the frame
@@ -137,7 +179,7 @@ class Flight:
         b, prop = self.bridge, self.prop
         t0 = time.perf_counter()
         t = self.t_s
-        b.latch_autopilot()
+        self.ap_modes = b.latch_autopilot()
         amb = b.ambient()
         controls = b.all_controls()
         tanks = b.feed_contents()
@@ -162,7 +204,9 @@ class Flight:
         t4 = time.perf_counter()
         more = b.run()
         t5 = time.perf_counter()
-        self.costs.append(FrameCost((t1 - t0) + (t3 - t2), t2 - t1, t4 - t3, t5 - t4))
+        self.last_cost = c = FrameCost((t1 - t0) + (t3 - t2), t2 - t1, t4 - t3, t5 - t4)
+        self.cost_stats.add(c)
+        self.last_t_s = t
         self.t_s = b.sim_time()
         return more
 
@@ -175,9 +219,13 @@ class Flight:
     def _find_events(self, t: float, controls) -> None:
         """Commands, regimes, autopilot modes and the propulsion's own events of this frame."""
         prop = self.prop
-        self.propulsion_events = prop.events[self._n_prop_events:]
-        self._n_prop_events = len(prop.events)
-        ev = self.events = list(self.propulsion_events)
+        if len(prop.events) > self._n_prop_events:
+            self.propulsion_events = prop.events[self._n_prop_events:]
+            self._n_prop_events = len(prop.events)
+            ev = self.events = list(self.propulsion_events)
+        else:
+            self.propulsion_events = _NONE
+            ev = self.events = []
         for i, c in enumerate(controls):
             last = self._last_cmd[i]
             if c == last:
@@ -197,7 +245,7 @@ class Flight:
             if ph != self._last_phase[i]:
                 ev.append((t, f"engine {i}: {self._last_phase[i]} -> {ph}"))
                 self._last_phase[i] = ph
-        ap = self.bridge.ap_modes()
+        ap = self.ap_modes
         if ap != self._last_ap:
             for name, was, now in zip(("altitude hold", "heading hold"), self._last_ap, ap):
                 if was != now:

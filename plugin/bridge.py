@@ -335,17 +335,20 @@ class Bridge:
         for n, v in zip(self.feed_nodes, lbm):
             n.set_double_value(v)
 
-    def latch_autopilot(self) -> None:
-        """On engagement, a setpoint of 0 takes the current altitude or heading."""
+    def latch_autopilot(self) -> tuple[float, float]:
+        """On engagement, a setpoint of 0 takes the current altitude or heading. Returns the
+        modes (as ap_modes())."""
         if not self.ap:
-            return
+            return 0.0, 0.0
         alt_hold, hdg_hold, alt_set, hdg_set = self.ap
-        for k, (hold, setp, now) in enumerate(((alt_hold, alt_set, self._h),
-                                               (hdg_hold, hdg_set, self._psi))):
-            on = hold.get_double_value() >= 0.5
+        modes = (alt_hold.get_double_value(), hdg_hold.get_double_value())
+        for k, (v, setp, now) in enumerate(((modes[0], alt_set, self._h),
+                                            (modes[1], hdg_set, self._psi))):
+            on = v >= 0.5
             if on and not self._ap_engaged[k] and setp.get_double_value() == 0.0:
                 setp.set_double_value(now.get_double_value())
             self._ap_engaged[k] = on
+        return modes
 
     @contextmanager
     def autopilot_held_off(self):

@@ -205,6 +205,19 @@ class EngineModel(Protocol):
     def step(self, state, inp: EngineInputs, dt_s: float): ...
 
 
+class Sink:
+    """What a flight feeds every frame: CSV, recording, metrics, printers."""
+
+    def begin(self, flight: "object") -> None:
+        """When added to the flight (its initial state is there)."""
+
+    def frame(self, flight: "object") -> None:
+        """After the frame's engine step and writes, before JSBSim's step."""
+
+    def close(self) -> None:
+        """At the end of the flight, or when it is interrupted."""
+
+
 def limit(msgs: list[str], name: str, v: float, lo: float, hi: float, unit: str = "") -> float:
     """v held inside [lo, hi]; a message naming the limit is added when it is not."""
     if v < lo:

@@ -2,12 +2,17 @@
 
 14 CFR Part 60 Appendix A (1.f.1, 1.f.2): after a throttle slam (a change of 0.3 or more within one
 frame), Ti and Tt, the times from the lever movement to 10 % and to 90 % of the change of thrust
-and of N1, the change taken up to the next slam or the end of the run.
+and of N1, the change taken up to the next slam, the end of the run or RESPONSE_WINDOW_S after the
+slam, whichever comes first (an engine has long settled by then; the window keeps a flight of
+hours from keeping every frame).
 """
 
 from __future__ import annotations
 
+from .interfaces import Sink
+
 SLAM_THROTTLE = 0.3
+RESPONSE_WINDOW_S = 60.0
 
 
 def response_times(t0: float, pts: list[tuple], k: int) -> tuple[float, float] | None:
@@ -22,7 +27,7 @@ def response_times(t0: float, pts: list[tuple], k: int) -> tuple[float, float] |
     return ti, tt
 
 
-class SlamLog:
+class SlamLog(Sink):
     """Throttle slams of every engine and the response after each (a flight sink)."""
 
     def __init__(self, n: int) -> None:
@@ -34,16 +39,13 @@ class SlamLog:
             self.runs[i].append([t, thr > self.prev[i][0], [(t, self.prev[i][1],
                                                             self.prev[i][2])]])
         self.prev[i] = (thr, thrust, n1)
-        if self.runs[i]:
+        if self.runs[i] and t - self.runs[i][-1][0] <= RESPONSE_WINDOW_S:
             self.runs[i][-1][2].append((t, thrust, n1))
 
     def frame(self, flight) -> None:
         t = flight.t_s
         for i, (c, o) in enumerate(zip(flight.controls, flight.prop.outs)):
             self.record(i, t, c.throttle_norm, o.thrust_lbf, o.n1_pct)
-
-    def close(self) -> None:
-        pass
 
     def report(self) -> list[str]:
         lines = []

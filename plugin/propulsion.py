@@ -10,7 +10,7 @@ measured engine work per frame: after sustained overruns it demotes one aerother
 and after sustained margin promotes one back (hysteresis: promotion needs the promoted engine's
 extra cost to fit with 50 % margin for 10 s; demotion needs 1 s of overruns). Switching is
 bumpless: the new model continues the old one's state (the model layer's `continue_from`), and the
-thrust and EGT it shows are blended from the old model's over 0.5 s.
+thrust and EGT it shows are blended from the old model's (lowspeed.toml [handover] blend_tau_s).
 
 Fuel, as JSBSim's own propulsion does it: starvation is recomputed every frame. An engine whose
 feed tank holds nothing gets no fuel (Supply.fuel False: it flames out as if cut off); when the
@@ -41,17 +41,16 @@ class Propulsion:
 
     def __init__(self, engine_types: list[str], feed_tanks: list[int] | None = None,
                  model: str = "aerothermo", budget_ms: float | None = None, report=print,
-                 slow_hook=None) -> None:
-        if model not in MODELS + ("auto",):
-            raise ValueError(f"model {model!r}: one of aerothermo, tf, auto")
-        if model == "auto" and (budget_ms is None or not budget_ms > 0.0):
-            raise ValueError("--model auto needs a positive --budget-ms")
+                 slow_hook=None, warn=None) -> None:
+        check_model_choice(model, budget_ms)
         n = len(engine_types)
         if feed_tanks is not None and len(feed_tanks) != n:
             raise ValueError(f"{n} engines but {len(feed_tanks)} feed tanks")
         self.mode = model
         self.budget_s = None if budget_ms is None else budget_ms / 1000.0
         self.report = report
+        self.warn = warn                    # told once per engine and input of a clamped input
+        self._clamped: set = set()
         self.slow_hook = slow_hook          # test hook: (sim time s) -> extra seconds per AT step
         self.types = list(engine_types)
         self.n = n
@@ -64,6 +63,8 @@ class Propulsion:
                     raise ValueError(f"{key[0]}/{key[1]}: --model auto needs engines that can "
                                      "switch models (low-speed data)")
         self.active = [model if model != "auto" else "aerothermo"] * n
+        self.model_codes = [MODEL_CODES[m] for m in self.active]
+        self._faces()
         self.feed_tanks = None if feed_tanks is None else list(feed_tanks)
         self.tanks = sorted(set(feed_tanks)) if feed_tanks is not None else []
         self._tank_slot = [self.tanks.index(j) for j in feed_tanks] if feed_tanks else []
@@ -86,29 +87,39 @@ class Propulsion:
         return MODEL_CODES[self.active[i]]
 
     def codes(self) -> list[int]:
-        return [MODEL_CODES[m] for m in self.active]
+        return self.model_codes
 
     def low_speed(self, i: int) -> bool:
         return self.engine(i).capabilities.low_speed
 
     # ------------------------------------------------------------- inputs
-    def _flight(self, amb: Ambient) -> dict:
-        """The flight condition at each engine type's face (inlet recovery is the engine's)."""
-        fcs = {}
-        for t in set(self.types):
-            m = self.models[(t, self.active[self.types.index(t)])]
-            rec = m.p.inlet_recovery
-            if rec not in fcs:
-                p2, t2 = engine_face(amb.pamb_psia, amb.tamb_degR, amb.mach, rec)
-                fcs[rec] = FlightCondition(p2, t2, amb.pamb_psia, amb.v_ft_s, amb.mach)
-        return fcs
+    def _faces(self) -> None:
+        """Which engines share an inlet recovery (the engine face is computed once for each)."""
+        recs = [self.engine(i).p.inlet_recovery for i in range(self.n)]
+        self._recoveries = tuple(sorted(set(recs)))
+        self._face_of = [self._recoveries.index(r) for r in recs]
 
-    def _inputs(self, m, fc: FlightCondition, c: Controls, fuel: bool,
+    def _flight(self, amb: Ambient) -> list[FlightCondition]:
+        """The flight condition at each engine's face."""
+        fcs = []
+        for rec in self._recoveries:
+            p2, t2 = engine_face(amb.pamb_psia, amb.tamb_degR, amb.mach, rec)
+            fcs.append(FlightCondition(p2, t2, amb.pamb_psia, amb.v_ft_s, amb.mach))
+        return [fcs[k] for k in self._face_of]
+
+    def _inputs(self, i: int, m, fc: FlightCondition, c: Controls, fuel: bool,
                 loads: Loads = Loads()) -> EngineInputs:
-        lever = m.lever_from_throttle(min(max(c.throttle_norm, 0.0), 1.0))
-        inp = EngineInputs(fc, EngineCommand(lever, c.starter, c.ignition, c.cutoff), loads,
-                           Supply(fuel) if not fuel else _SUPPLIED)
-        return m.clamp_inputs(inp)[0]
+        inp = EngineInputs(fc, EngineCommand(m.lever_from_throttle(c.throttle_norm), c.starter,
+                                             c.ignition, c.cutoff), loads,
+                           _SUPPLIED if fuel else _DRY)
+        out, msgs = m.clamp_inputs(inp)
+        if msgs and self.warn is not None:
+            for msg in msgs:                      # once per engine and input, not per frame
+                key = (i, msg.split(" ", 1)[0])
+                if key not in self._clamped:
+                    self._clamped.add(key)
+                    self.warn(f"engine {i}: {msg} (said once)")
+        return out
 
     # ------------------------------------------------------------- start
     def start(self, amb: Ambient, controls: list[Controls], running: list[bool],
@@ -124,7 +135,7 @@ class Propulsion:
         for i in range(self.n):
             m = self.engine(i)
             c = controls[i] if running[i] else controls[i]._replace(cutoff=True)
-            inp = self._inputs(m, fcs[m.p.inlet_recovery], c, fuel[i])
+            inp = self._inputs(i, m, fcs[i], c, fuel[i])
             self.inputs[i] = inp
             self.states[i], d = m.initial_state(inp, running=running[i])
             self.outs[i] = outputs(d)
@@ -153,6 +164,8 @@ class Propulsion:
         while k > 0 and MARGIN * self._cost(k) > self.budget_s:
             k -= 1
         self.active = ["aerothermo" if i < k else "tf" for i in range(self.n)]
+        self.model_codes = [MODEL_CODES[m] for m in self.active]
+        self._faces()
         at_us = 1e6 * max(self.cost_s[(t, "aerothermo")] for t in set(self.types))
         tf_us = 1e6 * max(self.cost_s[(t, "tf")] for t in set(self.types))
         self.report(f"propulsion: budget {1e3 * self.budget_s:.2f} ms per frame; measured "
@@ -187,7 +200,7 @@ class Propulsion:
                 self.events.append((t_s, f"engine {i}: feed tank {self.feed_tanks[i]} "
                                          + ("empty: no fuel reaches the engine" if not fuel[i]
                                             else "has fuel again")))
-            inp = self._inputs(m, fcs[m.p.inlet_recovery], controls[i], fuel[i])
+            inp = self._inputs(i, m, fcs[i], controls[i], fuel[i])
             self.inputs[i] = inp
             self.states[i], d = m.step(self.states[i], inp, dt_s)
             if self.slow_hook is not None and self.active[i] == "aerothermo":
@@ -252,9 +265,23 @@ class Propulsion:
         src, dst = self.engine(i), self.models[key]
         self.states[i] = dst.continue_from(self.states[i], src, self.inputs[i])
         self.active[i] = to
+        self.model_codes[i] = MODEL_CODES[to]
+        self._faces()
+
+
+def check_model_choice(model: str, budget_ms: float | None) -> None:
+    """The one rule for a model choice: aerothermo, tf, or auto with a positive budget (and a
+    budget only with auto)."""
+    if model not in MODELS + ("auto",):
+        raise ValueError(f"model {model!r}: one of aerothermo, tf, auto")
+    if model == "auto" and (budget_ms is None or not budget_ms > 0.0):
+        raise ValueError("--model auto needs a positive --budget-ms (engine work per frame)")
+    if model != "auto" and budget_ms is not None:
+        raise ValueError("--budget-ms goes with --model auto only")
 
 
 _SUPPLIED = Supply()
+_DRY = Supply(fuel=False)
 
 
 def _busy(extra_s: float) -> None:

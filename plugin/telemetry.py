@@ -12,6 +12,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from .interfaces import Sink
+
 ENGINE_SERIES = ("n1", "n2", "thrust_lbf", "fuel_flow_pph", "egt_degC", "phase", "model")
 AIRCRAFT_SERIES = ("altitude_ft", "cas_kt", "heading_deg", "yaw_rate_dps", "fuel_lbs")
 ENGINE_COLOURS = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40))
@@ -144,16 +146,20 @@ class Recorder:
                 self._fail(exc)
 
 
-class RecordingSink:
+class RecordingSink(Sink):
     """A flight's sink that records it: the traces from the engines' outputs every `every`
-    frames, the frame cost per layer and the events every frame."""
+    frames, the frame cost (the plug-in's own work) and the events every frame."""
 
     def __init__(self, path: Path, n_engines: int, every: int = 4, live: bool = False) -> None:
         self.rec = Recorder(path, n_engines, live=live)
         self.every = every
         self.flight = None
-        self._costs_seen = 0
-        self._times: list[float] = []
+        self._cost_t = None                       # time of the last frame cost recorded
+
+    def _cost(self, flight) -> None:
+        if flight.last_cost is not None and flight.last_t_s != self._cost_t:
+            self._cost_t = flight.last_t_s
+            self.rec.cost_of_frame(flight.last_t_s, 1e6 * flight.last_cost.plugin_s)
 
     @property
     def ok(self) -> bool:
@@ -176,30 +182,20 @@ class RecordingSink:
         if flight.trimmed:
             self.rec.event(t0, "trimmed for level flight at the initial condition")
 
-    def _costs(self) -> None:
-        """Frame costs not yet recorded, each at its frame's time."""
-        f = self.flight
-        while self._costs_seen < len(f.costs):
-            self.rec.cost_of_frame(self._times[self._costs_seen],
-                                   1e6 * f.costs[self._costs_seen].plugin_s)
-            self._costs_seen += 1
-
     def frame(self, flight) -> None:
-        t = flight.t_s
-        self._times.append(t)
-        self._costs()
+        self._cost(flight)                        # the previous frame's, complete now
         for t_ev, text in flight.events:
             self.rec.event(t_ev, text)
         if flight.frames % self.every:
             return
-        codes = flight.prop.codes()
+        prop = flight.prop
         engine_values = [(o.n1_pct, o.n2_pct, o.thrust_lbf, o.fuel_flow_pph,
                           o.egt_degR / 1.8 - 273.15, float(o.phase_code), float(m))
-                         for o, m in zip(flight.prop.outs, codes)]
+                         for o, m in zip(prop.outs, prop.model_codes)]
         vg, vc, h, psi, r, _w, fuel = flight.aircraft()
-        self.rec.frame(t, engine_values, (h, vc, psi, r * 57.29577951308232, fuel))
+        self.rec.frame(flight.t_s, engine_values, (h, vc, psi, r * 57.29577951308232, fuel))
 
     def close(self) -> None:
         if self.flight is not None:
-            self._costs()
+            self._cost(self.flight)
         self.rec.close()

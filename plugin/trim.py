@@ -48,10 +48,10 @@ def trim_level(bridge, thrust_guess_lbf: float) -> tuple[float, float, float]:
 def throttle_for_thrust(prop, i: int, amb, thrust_lbf: float) -> float:
     """Throttle whose steady state gives engine i thrust_lbf in the ambient condition amb."""
     m = prop.engine(i)
-    fc = prop._flight(amb)[m.p.inlet_recovery]
+    fc = prop._flight(amb)[i]
 
     def thrust(thr: float) -> float:
-        return m.initial_state(prop._inputs(m, fc, Controls(thr), True))[1].thrust_lbf
+        return m.initial_state(prop._inputs(i, m, fc, Controls(thr), True))[1].thrust_lbf
 
     lo, hi = 0.0, 1.0
     if not thrust(lo) <= thrust_lbf <= thrust(hi):

@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from conftest import ROOT, csv_rows, cli
+from conftest import ROOT, cli, csv_rows, run_cli
 
 
 def test_csv_rows_and_times():
@@ -122,3 +122,18 @@ def test_table_a3_plot_script(tmp_path):
     svg = out.read_text()
     assert svg.startswith("<svg") and svg.count("<polyline") == 6
     assert svg.count("<circle") == 6 * 104
+
+
+@pytest.mark.slow
+def test_csv_on_stdout_stays_clean_of_jsbsim_messages(tmp_path):
+    """fly --csv - in a real process: JSBSim's own console lines (its script events, printed by
+    the C++ library) go to stderr, the CSV on stdout is header and numbers only."""
+    script = tmp_path / "ad.xml"
+    script.write_text((ROOT / "scripts" / "b747p_accel_decel.xml").read_text()
+                      .replace('end="45.0"', 'end="6.0"'))
+    assert 'end="6.0"' in script.read_text()
+    proc = run_cli("fly", "--no-rerun", str(script), "--csv", "-", "--every", "12", cwd=tmp_path)
+    lines = proc.stdout.splitlines()
+    assert lines[0].startswith("time_s,") and len(lines) == 61
+    assert all(ln[0].isdigit() for ln in lines[1:]), [ln for ln in lines if not ln[:1].isdigit()]
+    assert "executed" in proc.stderr

@@ -66,6 +66,22 @@ def test_data_from_other_engine_data_is_refused(tmp_path, models):
         load_tf(eng, at)
 
 
+def test_data_made_from_other_maps_of_the_sibling_folder_are_refused(tmp_path, models):
+    """cf6-class reads its HPC and turbine maps from ../gexx/: a change there makes the TF data
+    stale too, and the loader says so."""
+    from plugin.config import ConfigError
+    from plugin.tf.model import load_tf
+    at, _ = models
+    eng = tmp_path / "cf6-class"
+    shutil.copytree(ROOT / "engines" / "cf6-class", eng)
+    shutil.copytree(ROOT / "engines" / "gexx", tmp_path / "gexx")
+    load_tf(eng, at)                                   # the copy as it is: current
+    text = (tmp_path / "gexx" / "turbine.toml").read_text()
+    (tmp_path / "gexx" / "turbine.toml").write_text(text + "\n# edited\n")
+    with pytest.raises(ConfigError, match="regenerate"):
+        load_tf(eng, at)
+
+
 @pytest.mark.parametrize("alt", [0.0, 20000.0, 35000.0])
 @pytest.mark.parametrize("mach", [0.0, 0.5, 0.8])
 def test_steady_state_against_the_aerothermo_engine(models, alt, mach):

@@ -76,7 +76,7 @@ def test_missing_file_is_one_line(capsys, tmp_path):
 
 def test_no_display_says_use_web(capsys, tmp_path, monkeypatch):
     rrd = tmp_path / "x.rrd"
-    rrd.write_bytes(b"not opened")
+    rrd = _small_rrd(rrd)
     monkeypatch.setattr(sys, "platform", "linux")
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
@@ -131,3 +131,11 @@ def test_web_serves_on_loopback_only(tmp_path):
         proc.stderr.close()
     assert rc == 0, err
     assert not _listeners(port) and not _listeners(grpc_port)
+
+
+def test_a_file_that_is_not_a_recording_is_one_line(tmp_path, capsys):
+    other = tmp_path / "script.xml"
+    other.write_text("<runscript/>")
+    assert _run(["view", "--web", str(other)]) == 2
+    err = capsys.readouterr().err
+    assert "not a Rerun recording" in err and len(err.strip().splitlines()) == 1

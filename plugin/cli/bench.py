@@ -14,14 +14,18 @@ import statistics
 import time
 
 from ..interfaces import engine_inputs, with_command, with_lever
+from .common import positive_float, positive_int
 from ..units import P_SL_PSIA, T_SL_DEGR
 
 
 def add_parser(sub) -> None:
     ap = sub.add_parser("bench", help="measure step and frame costs on this machine")
-    ap.add_argument("--repeats", type=int, default=5, help="timed repeats (default 5, at least 3)")
-    ap.add_argument("--steps", type=int, default=2400, help="steps per repeat (default 2400)")
-    ap.add_argument("--regime-s", type=float, default=1.0, dest="regime_scale",
+    ap.add_argument("--repeats", type=positive_int("--repeats"), default=5,
+                    help="timed repeats (default 5, at least 3)")
+    ap.add_argument("--steps", type=positive_int("--steps"), default=2400,
+                    help="steps per repeat (default 2400)")
+    ap.add_argument("--regime-s", type=positive_float("--regime-s"), default=1.0,
+                    dest="regime_scale",
                     help="scale of the regime scenarios' durations (default 1: a 70 s start, "
                          "a 60 s rundown, a 40 s windmill; smaller for a quick check)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
@@ -182,11 +186,10 @@ def plugin_frame(steps: int, repeats: int, record: bool = False,
             for _ in range(n):
                 flight.frame()
         run(50)
-        k0 = len(flight.costs)
+        flight.cost_stats.reset()
         out = _median_us(run, max(200, steps // 4), repeats)
-        timed = flight.costs[k0:]
+        layers = {k[:-2]: 1e6 * flight.cost_stats.percentile_s(k, 50.0) for k in LAYERS}
         flight.close()
-    layers = {k[:-2]: 1e6 * statistics.median(getattr(c, k) for c in timed) for k in LAYERS}
     return out, layers
 
 
@@ -239,7 +242,7 @@ def print_table(result: dict) -> None:
     for model, lay in result["frame_layers_us"].items():
         print(f"    {model} frame per layer (medians, us): " + ", ".join(
             f"{k} {v:.1f}" for k, v in lay.items())
-            + f"; the plug-in's own {lay['bridge'] + lay['engines'] + lay['rest']:.1f}")
+            + f"; sum of the plug-in's layer medians {lay['bridge'] + lay['engines'] + lay['rest']:.1f}")
     for k, v in result["engine_step_us"].items():
         print(f"  {k} engine step alone:{'':>{21 - len(k)}} {v:8.1f} us {v / stock:6.1f} x")
     steps = result["engine_step_us"]

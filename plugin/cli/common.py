@@ -55,3 +55,19 @@ def positive_int(name: str):
             raise argparse.ArgumentTypeError(f"{name} {text}: must be 1 or more")
         return v
     return conv
+
+
+def positive_float(name: str):
+    """argparse type: a finite number above 0."""
+    import argparse
+    import math
+
+    def conv(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} {text}: not a number") from None
+        if not (math.isfinite(v) and v > 0.0):
+            raise argparse.ArgumentTypeError(f"{name} {text}: must be above 0")
+        return v
+    return conv

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 from ..atmosphere import flight_condition
 from ..engines import load_engine
+from ..propulsion import check_model_choice
 from ..interfaces import EngineInputs, engine_inputs, outputs, with_command, with_lever
 from ..units import T_SL_DEGR, P_SL_PSIA, degR_to_degC
 from .common import UsageError, Warnings, fmt, guarded
@@ -20,6 +21,7 @@ COMMON_COLUMNS = ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct",
                   "pamb_psia")
 KEYS = ("pla", "throttle", "bleed", "offtake", "cutoff", "starter", "ignition", "start_air_psia")
 SWITCHES = ("cutoff", "starter", "ignition")
+MIN_TSFC_THRUST_LBF = 1.0      # below this net thrust TSFC means nothing: nan in the CSV, "-" said
 
 
 def add_parser(sub) -> None:
@@ -143,13 +145,15 @@ def row(model, t: float, inp: EngineInputs, o) -> list:
 
 def tsfc(o) -> float:
     """Fuel flow per net thrust, lb/(lbf h); nan where the net thrust is not positive."""
-    return o.fuel_flow_pph / o.thrust_lbf if o.thrust_lbf > 1e-6 else float("nan")
+    return o.fuel_flow_pph / o.thrust_lbf if o.thrust_lbf > MIN_TSFC_THRUST_LBF else float("nan")
 
 
 def run(args) -> int:
     warn = Warnings()
-    if (args.budget_ms is not None) != (args.model == "auto"):
-        raise UsageError("--model auto and --budget-ms go together")
+    try:
+        check_model_choice(args.model, args.budget_ms)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
     model = load_engine(args.engine, model="aerothermo" if args.model == "auto" else args.model)
     dt = model.p.native_dt_s if args.dt is None else args.dt
     if not (math.isfinite(dt) and 1e-4 <= dt <= 0.1):
@@ -188,7 +192,10 @@ def run(args) -> int:
             raise UsageError(str(exc)) from None
         model = prop.engine(0)
     # at rest the fuel lever is at cutoff until an event opens it
-    inp = with_command(base, lever=model.lever_default, cutoff=args.init == "off")
+    # an engine at rest starts with its lever at idle (a start to take-off power is asked for by
+    # an event), a running one at its default lever
+    lever0 = model.lever_range[0] if args.init == "off" else model.lever_default
+    inp = with_command(base, lever=lever0, cutoff=args.init == "off")
     # events at or before the first step's start set the initial condition
     pending = list(events)
     while pending and pending[0].time_s - dt / 2 <= 0.0:

@@ -5,15 +5,17 @@ from __future__ import annotations
 
 import argparse
 import csv
-import statistics
+import os
 import sys
 import time
 from pathlib import Path
 
-from ..app import Flight, FlightOptions
+from ..app import Flight, FlightOptions, FrameCost
 from ..bridge import AIRCRAFT_OUTPUTS, ENGINE_OUTPUTS
+from ..interfaces import Sink
 from ..metrics import SlamLog
 from ..paths import logs_dir
+from ..propulsion import check_model_choice
 from ..units import degR_to_degC
 from .common import UsageError, Warnings, fmt, guarded
 
@@ -49,7 +51,7 @@ def add_parser(sub) -> None:
     ap.set_defaults(func=guarded(run))
 
 
-class CsvSink:
+class CsvSink(Sink):
     """Every ICD output of every `every`-th frame, from the engines' outputs themselves."""
 
     def __init__(self, stream, n_engines: int, every: int) -> None:
@@ -70,10 +72,10 @@ class CsvSink:
         self.writer.writerow([fmt(v) for v in row + list(flight.aircraft())])
 
     def close(self) -> None:
-        if self.stream is not sys.stdout:
-            self.stream.close()
-        else:
+        if self.stream is sys.stdout:
             self.stream.flush()
+        else:
+            self.stream.close()
 
 
 class Progress:
@@ -101,16 +103,39 @@ class Progress:
 
 
 def _check(args) -> None:
+    """The options alone, before JSBSim is loaded."""
     for name, v in (("--every", args.every), ("--record-every", args.record_every)):
         if v < 1:
             raise UsageError(f"{name} {v}: must be 1 or more")
-    if args.model not in (None, "auto") and args.budget_ms is not None:
-        raise UsageError("--budget-ms goes with --model auto")
     if args.rerun and args.no_rerun:
         raise UsageError("--rerun and --no-rerun exclude each other")
-    if args.rerun and not Path(args.rerun).parent.is_dir():
-        raise UsageError(f"--rerun {args.rerun}: the folder {Path(args.rerun).parent} does not "
-                         "exist")
+    for name, value in (("--rerun", args.rerun), ("--csv", args.csv)):
+        if not value or value == "-":
+            continue
+        path = Path(value)
+        if path.is_dir():
+            raise UsageError(f"{name} {value}: is a folder; give a file name")
+        if not path.parent.is_dir():
+            raise UsageError(f"{name} {value}: the folder {path.parent} does not exist")
+
+
+def _csv_stdout():
+    """A stream for the CSV on standard output that JSBSim's own console messages (its script
+    events, printed by the C++ library on file descriptor 1) cannot mix into: they go to stderr
+    for the flight. Returns (stream, restore)."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):     # not a real file (tests capture it)
+        return sys.stdout, lambda: None
+    sys.stdout.flush()
+    original = os.dup(fd)
+    stream = os.fdopen(os.dup(fd), "w", newline="")
+    os.dup2(sys.stderr.fileno(), fd)
+
+    def restore() -> None:
+        os.dup2(original, fd)
+        os.close(original)
+    return stream, restore
 
 
 def run(args) -> int:
@@ -123,14 +148,44 @@ def run(args) -> int:
     opts = FlightOptions(model=args.model, budget_ms=args.budget_ms, trim=args.trim,
                          realtime=args.realtime, slow_hook=slow,
                          report=lambda m: print(m, file=sys.stderr), warn=warn)
-    flight = Flight.open(Path(args.script), opts)
-    report = sys.stderr if args.csv == "-" else sys.stdout
-    n = flight.prop.n
-    if args.csv:
+    try:
+        model_choice(args.model, args.budget_ms)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    restore = lambda: None                                # noqa: E731
+    stream = None
+    if args.csv and args.csv != "-":
         try:
-            stream = sys.stdout if args.csv == "-" else open(args.csv, "w", newline="")
+            stream = open(args.csv, "w", newline="")
         except OSError as exc:
             raise UsageError(f"--csv {args.csv}: cannot write: {exc.strerror}") from None
+    elif args.csv == "-":
+        stream, restore = _csv_stdout()
+    try:
+        return _fly(args, opts, stream)
+    finally:
+        restore()
+
+
+def model_choice(model: str | None, budget_ms: float | None) -> None:
+    """--model and --budget-ms together (the installation's choice applies when --model is not
+    given): the propulsion's one rule."""
+    if model is not None:
+        check_model_choice(model, budget_ms)
+    elif budget_ms is not None:
+        raise ValueError("--budget-ms goes with --model auto only")
+
+
+def _fly(args, opts: FlightOptions, stream) -> int:
+    try:
+        flight = Flight.open(Path(args.script), opts)
+    except BaseException:
+        if stream is not None and stream is not sys.stdout:
+            stream.close()
+        raise
+    report = sys.stderr if args.csv == "-" else sys.stdout
+    n = flight.prop.n
+    if stream is not None:
         flight.add_sink(CsvSink(stream, n, args.every))
     slams = SlamLog(n)
     flight.add_sink(slams)
@@ -154,27 +209,22 @@ def run(args) -> int:
     return 0 if ended else 130
 
 
-class EventPrinter:
+class EventPrinter(Sink):
     """The propulsion's own events (model changes, starvation) said on stderr as they happen."""
 
     def frame(self, flight) -> None:
         for t, text in flight.propulsion_events:
             print(f"t = {t:.2f} s: {text}", file=sys.stderr)
 
-    def close(self) -> None:
-        pass
-
 
 def summary(flight, slams: SlamLog, interrupted: bool) -> list[str]:
-    costs = flight.costs or []
+    st = flight.cost_stats
     lines = [f"{flight.script.name}: {flight.t_s:.1f} s flown, {flight.frames} frames"
              + (" (interrupted)" if interrupted else "")]
-    if costs:
-        eng = sorted(c.engines_s for c in costs)
-        med = {k: 1e6 * statistics.median(getattr(c, k) for c in costs)
-               for k in ("bridge_s", "engines_s", "rest_s", "jsbsim_s")}
-        lines.append(f"  engine work median {1e6 * eng[len(eng) // 2]:.0f} us, 99th percentile "
-                     f"{1e6 * eng[int(0.99 * (len(eng) - 1))]:.0f} us per frame; frame median "
+    if st.n:
+        med = {k: 1e6 * st.percentile_s(k, 50.0) for k in FrameCost._fields}
+        lines.append(f"  engine work median {med['engines_s']:.0f} us, 99th percentile "
+                     f"{1e6 * st.percentile_s('engines_s', 99.0):.0f} us per frame; frame median "
                      f"per layer: bridge {med['bridge_s']:.0f} us, engines {med['engines_s']:.0f}"
                      f" us, the rest {med['rest_s']:.0f} us, JSBSim {med['jsbsim_s']:.0f} us")
     vg, vc, h, psi, r, w, fuel = flight.aircraft()

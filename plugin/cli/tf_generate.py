@@ -18,7 +18,8 @@ def add_parser(sub) -> None:
     ap = sub.add_parser("tf-generate", help="generate an engine's transfer-function model data "
                         "from its aerothermo model", description=gen.__doc__)
     ap.add_argument("engine", metavar="ENGINE", help="an engine folder name under engines/")
-    ap.add_argument("--out", help="write here instead of ENGINE/tf.toml")
+    ap.add_argument("--out", help="write here instead of ENGINE/tf.toml (the sub-idle tables go "
+                    "beside it, as OUT_subidle.toml)")
     ap.add_argument("--alts", help="grid altitudes, ft, comma-separated (default "
                     + ",".join(f"{a:g}" for a in gen.ALT_FT) + ")")
     ap.add_argument("--machs", help="grid Mach numbers, comma-separated (default "
@@ -56,6 +57,10 @@ def main(args) -> int:
     if at.kind != "turbofan":
         raise ConfigError(f"tf-generate {args.engine}: transfer-function models are generated for "
                           f"turbofan engines; {at.p.name} is a {at.kind}")
+    out = Path(args.out) if args.out else folder / "tf.toml"
+    if out.is_dir() or not out.parent.is_dir():
+        raise UsageError(f"--out {out}: " + ("is a folder; give a file name" if out.is_dir()
+                                             else f"the folder {out.parent} does not exist"))
     alts = _grid(args.alts, gen.ALT_FT, "--alts", 0.0, 50000.0)
     machs = _grid(args.machs, gen.MACH, "--machs", 0.0, 0.95)
     t0 = time.perf_counter()
@@ -66,7 +71,6 @@ def main(args) -> int:
     prov = dict(generator="plugin.tf.generate", generator_version=gen.GENERATOR_VERSION,
                 engine=at.p.name, engine_data_sha256=gen.data_hash(folder),
                 date=datetime.date.today().isoformat())
-    out = Path(args.out) if args.out else folder / "tf.toml"
     gen.write_toml(out, nodes, prov, alts, machs)
     print(f"{out}: {len(nodes)} flight conditions x up to {len(gen.LEVERS)} power settings in "
           f"{time.perf_counter() - t0:.1f} s")

@@ -71,6 +71,8 @@ def run(args) -> int:
     path = Path(args.file)
     if not path.is_file():
         return _error(f"{args.file}: no such recording")
+    if not is_recording(path):
+        return _error(f"{args.file}: not a Rerun recording (.rrd)")
     exe = _rerun_exe()
     if exe is None:
         return _error("the Rerun viewer binary of rerun-sdk is not installed "
@@ -83,6 +85,15 @@ def run(args) -> int:
         return _error(f"no display (DISPLAY and WAYLAND_DISPLAY are not set): use "
                       f"python -m plugin view --web {args.file}")
     return subprocess.run([str(exe), "--bind", LOOPBACK, str(path)]).returncode
+
+
+def is_recording(path: Path) -> bool:
+    """A Rerun recording: its file starts with the RRF magic of the .rrd format."""
+    try:
+        with open(path, "rb") as fh:
+            return fh.read(3) == b"RRF"
+    except OSError:
+        return False
 
 
 def _error(msg: str) -> int:

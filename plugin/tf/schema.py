@@ -30,10 +30,23 @@ OFFTAKE_REF_HP = 200.0
 
 
 def data_hash(folder: Path) -> str:
-    """sha256 over the engine folder's data files (not the generated TF data)."""
+    """sha256 over the engine's data files (not the generated TF data): the folder's own, and
+    those its engine.toml [files] table names elsewhere (cf6-class reads maps from ../gexx/), so
+    that a change to either makes the TF data stale."""
+    import tomllib
     h = hashlib.sha256()
     for f in sorted(folder.iterdir()):
         if f.is_file() and f.suffix == ".toml" and f.name not in GENERATED:
             h.update(f.name.encode())
             h.update(f.read_bytes())
+    try:
+        files = tomllib.loads((folder / "engine.toml").read_text()).get("files", {})
+    except (OSError, tomllib.TOMLDecodeError):
+        files = {}
+    for key in sorted(files):
+        name = files[key]
+        if isinstance(name, str) and (folder / name).resolve().parent != folder.resolve():
+            path = folder / name
+            h.update(name.encode())
+            h.update(path.read_bytes() if path.is_file() else b"")
     return h.hexdigest()
