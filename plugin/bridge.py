@@ -280,9 +280,6 @@ class Bridge:
         p, t, m, v = (n.get_double_value() for n in self.flight)
         return Ambient(p / 144.0, t, m, v)
 
-    def throttle(self, i: int) -> float:
-        return self.engines[i].throttle.get_double_value()
-
     def _out_of_range(self, i: int, what: str, v: float, used: float) -> None:
         name = (ENGINE_COMMANDS[0][0] if what == "throttle" else
                 ENGINE_COMMANDS[1 + SWITCH_NAMES.index(what)][0]).format(i=i)

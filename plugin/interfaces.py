@@ -162,10 +162,6 @@ class EngineOutputs(NamedTuple):
     off_map: bool
     detail: object
 
-    @property
-    def running(self) -> bool:
-        return self.phase == "run"
-
 
 def outputs(d) -> EngineOutputs:
     """The common record of a model's detail outputs."""

@@ -83,9 +83,6 @@ class Propulsion:
     def engine(self, i: int):
         return self.models[(self.types[i], self.active[i])]
 
-    def code(self, i: int) -> int:
-        return MODEL_CODES[self.active[i]]
-
     def codes(self) -> list[int]:
         return self.model_codes
 

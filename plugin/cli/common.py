@@ -44,30 +44,25 @@ def fmt(v) -> str:
 
 def positive_int(name: str):
     """argparse type: an integer of 1 or more, else a one-line usage error naming the option."""
-    import argparse
-
-    def conv(text: str) -> int:
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} {text}: not an integer") from None
-        if v < 1:
-            raise argparse.ArgumentTypeError(f"{name} {text}: must be 1 or more")
-        return v
-    return conv
+    return _positive(name, int, "an integer", lambda v: v >= 1, "must be 1 or more")
 
 
 def positive_float(name: str):
     """argparse type: a finite number above 0."""
-    import argparse
     import math
+    return _positive(name, float, "a number", lambda v: math.isfinite(v) and v > 0.0,
+                     "must be above 0")
 
-    def conv(text: str) -> float:
+
+def _positive(name: str, kind, what: str, ok, why: str):
+    import argparse
+
+    def conv(text: str):
         try:
-            v = float(text)
+            v = kind(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} {text}: not a number") from None
-        if not (math.isfinite(v) and v > 0.0):
-            raise argparse.ArgumentTypeError(f"{name} {text}: must be above 0")
+            raise argparse.ArgumentTypeError(f"{name} {text}: not {what}") from None
+        if not ok(v):
+            raise argparse.ArgumentTypeError(f"{name} {text}: {why}")
         return v
     return conv

@@ -723,11 +723,16 @@ class TurbofanAdapter:
         return out._replace(thrust_lbf=out.thrust_lbf + d_thrust, t45_degR=out.t45_degR + d_egt)
 
     @staticmethod
+    def net_thrusts(r, inp) -> tuple[float, float]:
+        """Core and bypass net thrusts of a low-speed result: each stream's gross thrust less
+        its own ram drag."""
+        v = inp.flight.v0_ft_s / G_LBM_FT_PER_LBF_S2
+        return r.fg_core - r.w21 * v, r.fg_bypass - r.w13 * v
+
+    @staticmethod
     def outputs(eng, r, inp, phase, n1, n2, n1dot, n2dot, wf_pph, engaged, lit, off_map):
         p = eng.full.p
-        v = inp.flight.v0_ft_s / G_LBM_FT_PER_LBF_S2
-        f_core = r.fg_core - r.w21 * v
-        f_byp = r.fg_bypass - r.w13 * v
+        f_core, f_byp = TurbofanAdapter.net_thrusts(r, inp)
         nan = math.nan
         return TurbofanOutputs(
             inp.command.lever, phase, n1, n2, 100.0 * n1 / p.n1_design_rpm,

@@ -9,7 +9,7 @@ import math
 
 from ..cycle.fullrange import FullRangeEngine, FullRangeState, LowSpeedData, TurbofanAdapter
 from ..interfaces import EngineInputs, with_lever
-from ..units import G_LBM_FT_PER_LBF_S2, T_SL_DEGR
+from ..units import T_SL_DEGR
 from .model import TFEngine, TFOutputs
 from .subidle_tables import SubIdleTableModel, Tables
 
@@ -78,9 +78,7 @@ class TFAdapter(TurbofanAdapter):
     @staticmethod
     def outputs(eng, r, inp, phase, n1, n2, n1dot, n2dot, wf_pph, engaged, lit, off_map):
         p = eng.full.p
-        v = inp.flight.v0_ft_s / G_LBM_FT_PER_LBF_S2
-        f_core = r.fg_core - r.w21 * v
-        f_byp = r.fg_bypass - r.w13 * v
+        f_core, f_byp = TurbofanAdapter.net_thrusts(r, inp)
         return TFOutputs(inp.command.lever, phase, n1, n2, 100.0 * n1 / p.n1_design_rpm,
                          100.0 * n2 / p.n2_design_rpm, n1dot, n2dot, wf_pph, r.p3, r.t45,
                          f_core, f_byp, f_core + f_byp, math.nan, off_map, engaged, lit,
