@@ -93,3 +93,9 @@ def flights(tmp_path_factory) -> Flights:
 def gexx():
     from plugin.engines import load_engine
     return load_engine("gexx")
+
+
+def pytest_collection_modifyitems(config, items):
+    """The long tests first: spread over the workers (pytest-xdist) from the start, they finish
+    together instead of one of them running alone at the end."""
+    items.sort(key=lambda it: 0 if it.get_closest_marker("slow") else 1)

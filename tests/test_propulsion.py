@@ -42,7 +42,7 @@ def test_a_slowed_host_demotes_engines_one_at_a_time_without_a_thrust_jump(tmp_p
     engines are demoted one per second of overrun until the frame fits (three of them), never
     promoted back (the promotion would not fit with margin), and no engine's thrust moves by more
     than 1 % of rated thrust in the frame it is switched."""
-    proc = cli("fly", "--no-rerun", short_roll(tmp_path), "--model", "auto", "--budget-ms",
+    proc = cli("fly", "--no-rerun", short_roll(tmp_path, 6.5), "--model", "auto", "--budget-ms",
                    "20", "--test-slow-after", "2", "--test-slow-us", "12000", "--csv", "-",
                    "--quiet")
     rows = csv_rows(proc.stdout)
