@@ -1,6 +1,7 @@
 """Build hook only (everything else is declared in pyproject.toml): ship the data folders engines/
-and aircraft/ inside the wheel as plugin/_data/engines and plugin/_data/aircraft, where
-plugin/paths.py finds them once installed. The repository keeps them at its top level; an editable
+and aircraft/ inside the wheel as plugin/_data/engines and plugin/_data/aircraft, and the
+runscripts users fly (scripts/*.xml) as plugin/_data/scripts, where plugin/paths.py finds them
+once installed. The repository keeps them at its top level; an editable
 install (scripts/dev.py) reads them in place and copies nothing."""
 
 import shutil
@@ -10,6 +11,7 @@ from setuptools import setup
 from setuptools.command.build_py import build_py
 
 DATA_FOLDERS = ("engines", "aircraft")
+RUNSCRIPTS = "scripts"          # only its *.xml: the scenarios, not the report scripts
 
 
 class build_py_with_data(build_py):
@@ -28,6 +30,10 @@ class build_py_with_data(build_py):
                 shutil.rmtree(dst)
             shutil.copytree(here / name, dst,
                             ignore=shutil.ignore_patterns("__pycache__", "*.pyc", ".*"))
+        dst = Path(self.build_lib, "plugin", "_data", RUNSCRIPTS)
+        dst.mkdir(parents=True, exist_ok=True)
+        for f in sorted((here / RUNSCRIPTS).glob("*.xml")):
+            shutil.copy2(f, dst / f.name)
 
 
 setup(cmdclass={"build_py": build_py_with_data})

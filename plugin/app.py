@@ -216,6 +216,11 @@ class Flight:
             self._aircraft = self.bridge.aircraft_state() + (self.bridge.fuel_total_lbs(),)
         return self._aircraft
 
+    def motion(self):
+        """The aircraft's speeds, attitude, sideslip, distance from the start and brakes now
+        (bridge.Motion; read when asked, not every frame)."""
+        return self.bridge.motion()
+
     def _find_events(self, t: float, controls) -> None:
         """Commands, regimes, autopilot modes and the propulsion's own events of this frame."""
         prop = self.prop

@@ -8,15 +8,18 @@ through the cached property nodes, never through property strings.
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 import xml.etree.ElementTree as ET
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable, NamedTuple
 
 from .config import ConfigError
 from .interfaces import PHASE_CODES
 from .interfaces import Ambient, Controls
+from .units import FT_PER_M, KT_PER_FT_S
 
 RUN = PHASE_CODES["run"]
 
@@ -79,6 +82,11 @@ TRIM_PROPERTIES = ("ic/alpha-deg", "ic/gamma-deg", "fcs/pitch-trim-cmd-norm",
                    "accelerations/qdot-rad_sec2")
 AIRCRAFT_OUTPUTS = ("velocities/vg-fps", "velocities/vc-kts", "position/h-sl-ft",
                     "attitude/psi-deg", "velocities/r-rad_sec", "inertia/weight-lbs")
+# JSBSim's own values of the aircraft's motion (not plug-in properties: read, never written), for
+# the objective tests (Motion)
+MOTION_OUTPUTS = ("velocities/vc-kts", "velocities/vg-fps", "attitude/psi-deg", "attitude/phi-deg",
+                  "aero/beta-deg", "position/distance-from-start-mag-mt",
+                  "fcs/left-brake-cmd-norm", "fcs/right-brake-cmd-norm")
 PLUGIN_PREFIXES = ("propulsion/engine[", "external_reactions/engine", "fcs/throttle-cmd-norm[",
                    "ap/")
 
@@ -97,6 +105,23 @@ def unknown_plugin_properties(names, n_engines: int) -> list[str]:
     are not in the ICD; JSBSim's own properties are not the bridge's business."""
     known = icd_names(n_engines)
     return sorted(n for n in set(names) if n.startswith(PLUGIN_PREFIXES) and n not in known)
+
+
+class Motion(NamedTuple):
+    """The aircraft's motion in one frame, as JSBSim has it (MOTION_OUTPUTS)."""
+    t_s: float
+    vc_kts: float
+    vg_kts: float                 # ground speed
+    psi_deg: float                # heading
+    phi_deg: float                # bank
+    beta_deg: float               # sideslip
+    distance_ft: float            # horizontal distance from the initial position
+    brake_norm: float             # the mean of the left and right brake commands
+
+
+def _motion(t_s: float, nodes) -> Motion:
+    vc, vg, psi, phi, beta, dist, lb, rb = (n.get_double_value() for n in nodes)
+    return Motion(t_s, vc, vg * KT_PER_FT_S, psi, phi, beta, dist * FT_PER_M, 0.5 * (lb + rb))
 
 
 class ScriptError(ConfigError):
@@ -195,6 +220,7 @@ class Bridge:
         self._psi = node("attitude/psi-deg")
         self.trim_nodes = tuple(node(p) for p in TRIM_PROPERTIES)
         self.aircraft = tuple(node(p) for p in AIRCRAFT_OUTPUTS)
+        self.motion_nodes = tuple(node(p) for p in MOTION_OUTPUTS)
         self._agl = node("position/h-agl-ft")
         self._pm = pm
         self.fdm = fdm
@@ -319,6 +345,10 @@ class Bridge:
     def aircraft_state(self) -> tuple[float, ...]:
         return tuple(n.get_double_value() for n in self.aircraft)
 
+    def motion(self) -> Motion:
+        """Speeds, attitude, sideslip, distance from the start and brakes, this frame."""
+        return _motion(self.sim_time(), self.motion_nodes)
+
     # ------------------------------------------------------------- writes
     def write(self, outs, codes, forces_lbf) -> None:
         """Every engine output and force, once."""
@@ -395,3 +425,136 @@ def stock_b747(throttle_norm: float = 1.0):
     for i in range(4):
         fdm[f"fcs/throttle-cmd-norm[{i}]"] = throttle_norm
     return fdm
+
+
+# The plug-in's engine commands a runscript may set, in the stock B747's own properties: FGTurbine
+# has no per-engine cutoff or starter property, FGPropulsion applies propulsion/cutoff_cmd and
+# propulsion/starter_cmd to propulsion/active_engine (-1: all engines), so each becomes three sets:
+# select the engine, command it, select all again.
+_STOCK_ENGINE_SETS = {
+    "cutoff-cmd": "propulsion/cutoff_cmd",
+    "starter-cmd": "propulsion/starter_cmd",
+}
+_STOCK_ACTIVE_ENGINE = "propulsion/active_engine"
+_ENGINE_PROPERTY = re.compile(r"propulsion/engine\[(\d+)\]/([a-z-]+)$")
+
+
+_TRAILING_NUMBER = re.compile(r"-?\d+(\.\d*)?\s*$")
+
+
+def _event_condition(script: Path, root, name: str):
+    ev = next((e for e in root.iter("event") if e.get("name") == name), None)
+    cond = ev.find("condition") if ev is not None else None
+    if cond is None or not _TRAILING_NUMBER.search(cond.text or ""):
+        raise ScriptError(f"{script}: no event {name!r} whose condition ends with a number")
+    return cond
+
+
+def event_trigger(script: Path, name: str) -> float:
+    """The number the condition of the runscript's event `name` compares with (its trigger)."""
+    cond = _event_condition(script, _parse(script).getroot(), name)
+    return float(_TRAILING_NUMBER.search(cond.text).group(0))
+
+
+def runscript_variant(script: Path, dest: Path, *, triggers: dict[str, float] | None = None,
+                      end_s: float | None = None) -> Path:
+    """A copy of a runscript at dest: the events named in triggers fire at another value (the
+    number their condition compares with), the run ends at end_s. The same scenario, varied."""
+    tree = _parse(script)
+    root = tree.getroot()
+    for name, value in (triggers or {}).items():
+        cond = _event_condition(script, root, name)
+        cond.text = _TRAILING_NUMBER.sub(f"{value:g}", cond.text.strip())
+    if end_s is not None:
+        root.find("run").set("end", f"{end_s:g}")
+    tree.write(dest)
+    return dest
+
+
+def _parse(script: Path) -> ET.ElementTree:
+    try:
+        return ET.parse(script)
+    except (ET.ParseError, OSError) as exc:
+        raise ScriptError(f"{script}: not a readable JSBSim runscript ({exc})") from None
+
+
+def stock_b747_script(script: Path, dest: Path) -> Path:
+    """A runscript of the plug-in's B747P rewritten for the jsbsim package's own B747 with its
+    four table engines: the same initial condition and events, the plug-in's engine commands in
+    JSBSim's own properties (set-running is JSBSim's too; cutoff and starter through
+    propulsion/active_engine), the autopilot's sets dropped (the stock B747 has no autopilot).
+    Anything else of the plug-in's interface is refused."""
+    tree = _parse(script)
+    root = tree.getroot()
+    use = root.find("use")
+    if use is None or use.get("aircraft") != "B747P":
+        raise ScriptError(f"{script}: not a B747P runscript")
+    use.set("aircraft", "B747")
+    ap = {p for p, *_ in AUTOPILOT}
+    for parent in list(root.iter()):
+        for k, s in reversed(list(enumerate(parent))):
+            if s.tag != "set":
+                continue
+            name = s.get("name", "")
+            m = _ENGINE_PROPERTY.match(name)
+            if name in ap:
+                parent.remove(s)
+            elif m and m[2] in _STOCK_ENGINE_SETS:
+                parent.remove(s)
+                for j, (prop, value) in enumerate(((_STOCK_ACTIVE_ENGINE, m[1]),
+                                                   (_STOCK_ENGINE_SETS[m[2]], s.get("value")),
+                                                   (_STOCK_ACTIVE_ENGINE, "-1"))):
+                    parent.insert(k + j, ET.Element("set", name=prop, value=value))
+            elif m and m[2] != "set-running" or name.startswith(FORCE[0].split("{")[0]) \
+                    or name in {p for p, *_ in SIMULATION}:
+                raise ScriptError(f"{script}: {name} has no equivalent on the stock B747")
+    tree.write(dest)
+    return dest
+
+
+class StockFrame(NamedTuple):
+    """One frame of the stock B747: its motion and its four engines."""
+    motion: Motion
+    thrust_lbf: tuple[float, ...]
+    n2_pct: tuple[float, ...]
+    running: tuple[bool, ...]
+    throttle_norm: tuple[float, ...]
+
+
+def fly_stock_b747(script: Path, stop: Callable[[Motion], bool] | None = None,
+                   every: int = 1) -> list[StockFrame]:
+    """A B747P runscript flown by the jsbsim package's own B747 (stock_b747_script): every
+    `every`-th frame, from the initial condition until the script ends or stop(motion) is
+    true. The peer of the objective tests."""
+    import jsbsim
+    os.environ.setdefault("JSBSIM_DEBUG", "0")
+    with tempfile.TemporaryDirectory() as tmp:
+        peer = stock_b747_script(Path(script), Path(tmp) / Path(script).name)
+        fdm = jsbsim.FGFDMExec(None, None)
+        fdm.set_debug_level(0)
+        said: list = []
+        with _jsbsim_output_captured(said):
+            ok = fdm.load_script(str(peer)) and fdm.run_ic()
+        if not ok:
+            raise ScriptError(f"{script}: the stock B747 could not fly it")
+    pm = fdm.get_property_manager()
+    motion = tuple(pm.get_node(p, False) for p in MOTION_OUTPUTS)
+    n = fdm.get_propulsion().get_num_engines()
+    eng = tuple(tuple(pm.get_node(p.format(i=i), False) for i in range(n))
+                for p in ("propulsion/engine[{i}]/thrust-lbs", "propulsion/engine[{i}]/n2",
+                          "propulsion/engine[{i}]/set-running", "fcs/throttle-cmd-norm[{i}]"))
+    out: list[StockFrame] = []
+    k = 0
+    while True:
+        m = _motion(fdm.get_sim_time(), motion)
+        if k % every == 0:
+            out.append(StockFrame(m, *(tuple(x.get_double_value() for x in nodes)
+                                       for nodes in eng[:2]),
+                                  tuple(x.get_double_value() >= 0.5 for x in eng[2]),
+                                  tuple(x.get_double_value() for x in eng[3])))
+        if stop is not None and stop(m):
+            break
+        k += 1
+        if not fdm.run():
+            break
+    return out

@@ -15,16 +15,27 @@ SLAM_THROTTLE = 0.3
 RESPONSE_WINDOW_S = 60.0
 
 
-def response_times(t0: float, pts: list[tuple], k: int) -> tuple[float, float] | None:
+def response_times(t0: float, pts: list[tuple], k: int, *,
+                   interpolate: bool = False) -> tuple[float, float] | None:
     """(Ti, Tt) of series k of pts [(t, y0, y1, ...)] after a lever movement at t0, against
-    the change from the first to the last point; None when nothing changed."""
+    the change from the first to the last point; None when nothing changed. The first sample
+    at or past 10 % and 90 % of the change, or with interpolate the time between samples where
+    the trace crosses it (a deceleration reaches 10 % in a fraction of a second: a frame is
+    several per cent of that)."""
     y0, y1 = pts[0][k], pts[-1][k]
     if abs(y1 - y0) < 1e-9:
         return None
     frac = [(p[0], (p[k] - y0) / (y1 - y0)) for p in pts]
-    ti = next(t for t, f in frac if f >= 0.1) - t0
-    tt = next(t for t, f in frac if f >= 0.9) - t0
-    return ti, tt
+
+    def crossing(level: float) -> float:
+        for i, (t, f) in enumerate(frac):
+            if f >= level:
+                if not interpolate or i == 0:
+                    return t - t0
+                ta, fa = frac[i - 1]
+                return ta + (t - ta) * (level - fa) / (f - fa) - t0
+        raise ValueError(f"the trace never reaches {level:.0%} of its change")
+    return crossing(0.1), crossing(0.9)
 
 
 class SlamLog(Sink):

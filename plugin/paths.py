@@ -66,6 +66,12 @@ def aircraft_dir() -> Path:
     return data_root() / "aircraft"
 
 
+def scripts_dir() -> Path:
+    """The runscripts (scenarios) that come with the product: scripts/ beside the data (the
+    checkout's scripts/, or the installed package's copy of its *.xml)."""
+    return data_root() / "scripts"
+
+
 def logs_dir() -> Path:
     """Default folder for recordings and reports: logs/ in the current directory (so the README's
     main job, run from the repository root, fills the checkout's logs/; never inside an installed

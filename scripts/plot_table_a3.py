@@ -15,10 +15,11 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
-sys.path.insert(0, str(ROOT / "scripts"))
 from a3_harness import printed_rows  # noqa: E402
-from svg_panels import H, W, panel  # noqa: E402
+
+from plugin.svg import PANEL_H as H, PANEL_W as W, panel, panels_svg  # noqa: E402
 
 PANELS = [("XNH", "n_rpm", "speed, rpm"), ("P3", "p3_psia", "P3, psia"),
           ("W2", "w2_lbm_s", "airflow W2, lb/s"), ("ZWFM", "wf_pph", "fuel flow, pph"),
@@ -50,12 +51,8 @@ def main(argv: list[str]) -> int:
         body.append(panel((i % 2) * W, (i // 2) * H, f"{title}: model (line), Table A3 (dots)",
                           20.0, {"model": [(t, y) for t, y in line if 0.0 <= t <= 20.0]},
                           {"model": "#1f77b4"}, dots))
-    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{2 * W}" height="{3 * H + 24}" '
-           f'font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>\n'
-           + "\n".join(body)
-           + f'\n<text x="10" y="{3 * H + 16}" font-size="11">GEXX (AIR4548B Appendix A) through '
-           'Table A2: PLA 100, 70 from 1.02 s, 100 from 10 s; ' + f'{len(rows)} printed rows</text>'
-           '</svg>\n')
+    svg = panels_svg(body, 2, 3, "GEXX (AIR4548B Appendix A) through Table A2: PLA 100, 70 from "
+                     f"1.02 s, 100 from 10 s; {len(rows)} printed rows")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(svg)
     print(f"wrote {out}")

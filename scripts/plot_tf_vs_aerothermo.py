@@ -17,12 +17,11 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "scripts"))
 
 from plugin.atmosphere import flight_condition      # noqa: E402
 from plugin.engines import load_engine               # noqa: E402
 from plugin.interfaces import EngineInputs, engine_inputs, with_command, with_lever  # noqa: E402
-from svg_panels import H, W, panel                   # noqa: E402
+from plugin.svg import PANEL_H as H, PANEL_W as W, panel, panels_svg  # noqa: E402
 
 COLOURS = {"aerothermo": "#1f77b4", "tf": "#ff7f0e"}
 
@@ -76,12 +75,9 @@ def main(argv: list[str]) -> int:
             lines[model] = [(t, conv(getattr(o, field))) for t, o in rows]
         t_end = runs["aerothermo"][run][-1][0]
         body.append(panel((i % 2) * W, (i // 2) * H, title, t_end, lines, COLOURS, unit=unit))
-    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{2 * W}" height="{3 * H + 24}" '
-           f'font-family="sans-serif"><rect width="100%" height="100%" fill="white"/>\n'
-           + "\n".join(body)
-           + f'\n<text x="10" y="{3 * H + 16}" font-size="11">cf6-class: aerothermo engine '
-           f'(<tspan fill="{COLOURS["aerothermo"]}">blue</tspan>), transfer-function engine '
-           f'(<tspan fill="{COLOURS["tf"]}">orange</tspan>), same inputs</text></svg>\n')
+    svg = panels_svg(body, 2, 3, 'cf6-class: aerothermo engine (<tspan '
+                     f'fill="{COLOURS["aerothermo"]}">blue</tspan>), transfer-function engine '
+                     f'(<tspan fill="{COLOURS["tf"]}">orange</tspan>), same inputs')
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(svg)
     print(f"wrote {out}")

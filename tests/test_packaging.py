@@ -130,6 +130,10 @@ def test_wheel_installs_and_flies(tmp_path):
             if f.is_file() and "__pycache__" not in f.parts:
                 rel = f.relative_to(ROOT).as_posix()
                 assert f"plugin/_data/{rel}" in names, f"{rel} missing from the wheel"
+    for f in (ROOT / "scripts").glob("*.xml"):                  # the scenarios users fly
+        assert f"plugin/_data/scripts/{f.name}" in names, f"scripts/{f.name} missing"
+    assert not any(n.startswith("plugin/_data/scripts/") and not n.endswith(".xml")
+                   for n in names)                             # not the report scripts
     assert not any(n.startswith(("engines/", "aircraft/", "tests/")) for n in names)
 
     py, deps = _fresh_venv(tmp_path / "venv")

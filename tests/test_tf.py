@@ -10,6 +10,7 @@ import pytest
 
 from conftest import ROOT, csv_rows, cli
 from plugin.interfaces import with_lever, with_loads
+from plugin.metrics import response_times
 
 RATED_LBF = 58000.0
 
@@ -118,20 +119,10 @@ def slam(model, inp, dt, until=40.0):
 
 
 def part60_times(trace, t0, t_end):
-    """Ti, Tt of the thrust after a throttle move at t0: when 10 % and 90 % of the change is first
-    reached, interpolated between samples (a decelerating thrust reaches 10 % in a fraction of a
-    second: a frame is several per cent of that)."""
-    seg = [p for p in trace if t0 <= p[0] <= t_end]
-    f0, f1 = seg[0][1], seg[-1][1]
-
-    def crossing(frac):
-        level = frac * abs(f1 - f0)
-        for (ta, fa, *_), (tb, fb, *_) in zip(seg, seg[1:]):
-            if abs(fb - f0) >= level:
-                da, db = abs(fa - f0), abs(fb - f0)
-                return ta + (tb - ta) * (level - da) / (db - da) - t0 if db > da else tb - t0
-        raise AssertionError(f"thrust never reaches {frac:.0%} of its change")
-    return crossing(0.1), crossing(0.9)
+    """Ti, Tt of the thrust after a throttle move at t0 (plugin.metrics.response_times),
+    interpolated between samples (a decelerating thrust reaches 10 % in a fraction of a second:
+    a frame is several per cent of that)."""
+    return response_times(t0, [p for p in trace if t0 <= p[0] <= t_end], 1, interpolate=True)
 
 
 @pytest.mark.parametrize("alt,mach", [(0.0, 0.0), (35000.0, 0.8)])

@@ -11,6 +11,7 @@ from conftest import csv_rows, cli
 from plugin.atmosphere import flight_condition
 from plugin.engines import load_engine
 from plugin.interfaces import engine_inputs, with_lever
+from plugin.metrics import response_times
 from plugin.units import S_PER_H
 
 RATED_LBF = 58000.0
@@ -205,12 +206,10 @@ def test_update_rate_consistency(fan, reference_slam, dt):
 
 
 def part60_times(t, y, t0):
-    """Ti, Tt: from the lever movement to 10 % and 90 % of the response."""
-    y0, y1 = y[t < t0][-1], y[-1]
-    frac = (y - y0) / (y1 - y0)
-    after = t >= t0
-    return (t[after][np.argmax(frac[after] >= 0.1)] - t0,
-            t[after][np.argmax(frac[after] >= 0.9)] - t0)
+    """Ti, Tt: from the lever movement to 10 % and 90 % of the response, against the change from
+    the last sample before t0 (plugin.metrics.response_times)."""
+    before = int(np.count_nonzero(t < t0)) - 1
+    return response_times(t0, list(zip(t[before:], y[before:])), 1)
 
 
 def test_part60_times_reported(reference_slam):
