@@ -51,6 +51,7 @@ class Propulsion:
         self.report = report
         self.warn = warn                    # told once per engine and input of a clamped input
         self._clamped: set = set()
+        self._commands: list = [None] * len(engine_types)   # (controls, model, EngineCommand)
         self.slow_hook = slow_hook          # test hook: (sim time s) -> extra seconds per AT step
         self.types = list(engine_types)
         self.n = n
@@ -106,9 +107,14 @@ class Propulsion:
 
     def _inputs(self, i: int, m, fc: FlightCondition, c: Controls, fuel: bool,
                 loads: Loads = Loads()) -> EngineInputs:
-        inp = EngineInputs(fc, EngineCommand(m.lever_from_throttle(c.throttle_norm), c.starter,
-                                             c.ignition, c.cutoff), loads,
-                           _SUPPLIED if fuel else _DRY)
+        last = self._commands[i]
+        if last is None or last[1] is not m or last[0] != c:   # the crew moved something
+            cmd = EngineCommand(m.lever_from_throttle(c.throttle_norm), c.starter, c.ignition,
+                                c.cutoff)
+            self._commands[i] = (c, m, cmd)
+        else:
+            cmd = last[2]
+        inp = EngineInputs(fc, cmd, loads, _SUPPLIED if fuel else _DRY)
         out, msgs = m.clamp_inputs(inp)
         if msgs and self.warn is not None:
             for msg in msgs:                      # once per engine and input, not per frame

@@ -6,7 +6,7 @@ thrust in 5 s or less; plausibility.md); Part 60's own tolerances (+-10 % of Tt,
 +-0.25 s) need flight-test data, which we do not have, so for the aerothermo model Ti and Tt are
 shown and, for the deceleration, judged by nothing (no public figure found). The TF model is held
 to the aerothermo model: Part 60's Ti/Tt tolerances and AIR4548B's +-5 % transient agreement
-(thrust within 5 % of take-off thrust at every instant).
+(thrust within 5 % of take-off thrust and N1 within 5 % at every instant).
 """
 
 from __future__ import annotations
@@ -70,6 +70,9 @@ def _plots(case: str, runs: dict, rated_lbf: float, band_around=None) -> list[Pl
         thrust.bands.append(Band("aerothermo +-5 % of take-off thrust",
                                  [v - TRANSIENT_TOL_FRAC * rated_lbf for v in f],
                                  [v + TRANSIENT_TOL_FRAC * rated_lbf for v in f], t))
+        n = [o.n1_pct for _, o in band_around]      # and +-5 % of the aerothermo N1
+        n1.bands.append(Band("aerothermo N1 +-5 %", [v * (1 - TRANSIENT_TOL_FRAC) for v in n],
+                             [v * (1 + TRANSIENT_TOL_FRAC) for v in n], t))
     elif case == "part60-1f1-accel":
         thrust.bands.append(Band("95 % of take-off thrust (14 CFR 33.73: within 5 s)",
                                  0.95 * rated_lbf, 0.95 * rated_lbf))
@@ -115,16 +118,22 @@ def run(ctx) -> list[Result]:
         if "tf" in ctx.models:
             tf_rows = _run(ctx, "tf", case)
             tf = _times(tf_rows)
-            dev = max(abs(a.thrust_lbf - b.thrust_lbf) for (_, a), (_, b) in zip(at_rows, tf_rows))
-            meas = dict(tf, max_thrust_dev_pct_of_rated=round(100.0 * dev / rated, 2))
+            pairs = list(zip(at_rows, tf_rows))
+            dev = max(abs(a.thrust_lbf - b.thrust_lbf) for (_, a), (_, b) in pairs)
+            dev_n1 = max(abs(b.n1_pct / a.n1_pct - 1.0) for (_, a), (_, b) in pairs)
+            meas = dict(tf, max_thrust_dev_pct_of_rated=round(100.0 * dev / rated, 2),
+                        max_n1_dev_pct=round(100.0 * dev_n1, 2))
             ok = all(_close(tf[f"tt_{n}_s"], at[f"tt_{n}_s"], TT_TOL_FRAC)
                      and _close(tf[f"ti_{n}_s"], at[f"ti_{n}_s"], TI_TOL_FRAC, TI_TOL_S)
-                     for n in ("thrust", "n1")) and dev <= TRANSIENT_TOL_FRAC * rated
-            ref = dict(at, max_thrust_dev_pct_of_rated=[0.0, 100.0 * TRANSIENT_TOL_FRAC])
+                     for n in ("thrust", "n1")) and dev <= TRANSIENT_TOL_FRAC * rated \
+                and dev_n1 <= TRANSIENT_TOL_FRAC
+            ref = dict(at, max_thrust_dev_pct_of_rated=[0.0, 100.0 * TRANSIENT_TOL_FRAC],
+                       max_n1_dev_pct=[0.0, 100.0 * TRANSIENT_TOL_FRAC])
             out.append(Result(
                 f"{case}-tf", title, cond, meas, ref,
                 "Tt +-10 %, Ti +-10 % or +-0.25 s of the aerothermo engine's (Part 60 1.f); "
-                "thrust within 5 % of take-off thrust at every instant (AIR4548B)",
+                "thrust within 5 % of take-off thrust and N1 within 5 % at every instant "
+                "(AIR4548B)",
                 P60 + "; SAE AIR4548B transient agreement", "aerothermo", ok,
                 _plots(case, {"aerothermo": at_rows, "tf": tf_rows}, rated, band_around=at_rows),
                 "tf"))
