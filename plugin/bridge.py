@@ -32,27 +32,28 @@ ENGINE_COMMANDS = (
     ("propulsion/engine[{i}]/set-running", "in", "-", "0/1",
      "1 before or at the first frame: the engine starts running, balanced at its throttle"),
 )
-# (name pattern, direction, unit, range, meaning, value from the engine's outputs and model code)
 ENGINE_OUTPUTS = (
-    ("propulsion/engine[{i}]/n1", "out", "%", "0..130", "fan (low-pressure) spool speed",
-     lambda o, m: o.n1_pct),
-    ("propulsion/engine[{i}]/n2", "out", "%", "0..130", "core (high-pressure) spool speed",
-     lambda o, m: o.n2_pct),
+    ("propulsion/engine[{i}]/n1", "out", "%", "0..130", "fan (low-pressure) spool speed"),
+    ("propulsion/engine[{i}]/n2", "out", "%", "0..130", "core (high-pressure) spool speed"),
     ("propulsion/engine[{i}]/thrust-lbs", "out", "lbf", "-20000..80000",
-     "net thrust along the thrust axis", lambda o, m: o.thrust_lbf),
-    ("propulsion/engine[{i}]/fuel-flow-rate-pps", "out", "lbm/s", "0..10", "fuel flow",
-     lambda o, m: o.fuel_flow_pph / 3600.0),
-    ("propulsion/engine[{i}]/fuel-flow-pph", "out", "lbm/h", "0..30000", "fuel flow",
-     lambda o, m: o.fuel_flow_pph),
-    ("propulsion/engine[{i}]/egt-degC", "out", "degC", "-60..1200", "exhaust gas temperature",
-     lambda o, m: o.egt_degR / 1.8 - 273.15),
-    ("propulsion/engine[{i}]/running", "out", "-", "0/1", "engine running (burning)",
-     lambda o, m: 1.0 if o.phase_code == RUN else 0.0),
-    ("propulsion/engine[{i}]/phase", "out", "-", "0..9", "regime code (see the table below)",
-     lambda o, m: float(o.phase_code)),
-    ("propulsion/engine[{i}]/model", "out", "-", "0/1", "engine model: 0 aerothermo, 1 TF",
-     lambda o, m: float(m)),
+     "net thrust along the thrust axis"),
+    ("propulsion/engine[{i}]/fuel-flow-rate-pps", "out", "lbm/s", "0..10", "fuel flow"),
+    ("propulsion/engine[{i}]/fuel-flow-pph", "out", "lbm/h", "0..30000", "fuel flow"),
+    ("propulsion/engine[{i}]/egt-degC", "out", "degC", "-60..1200", "exhaust gas temperature"),
+    ("propulsion/engine[{i}]/running", "out", "-", "0/1", "engine running (burning)"),
+    ("propulsion/engine[{i}]/phase", "out", "-", "0..9", "regime code (see the table below)"),
+    ("propulsion/engine[{i}]/model", "out", "-", "0/1", "engine model: 0 aerothermo, 1 TF"),
 )
+
+
+def engine_output_values(o, model_code: int) -> tuple:
+    """The values of ENGINE_OUTPUTS, in the table's order, from an engine's common outputs (the
+    bridge writes them, the CSV records them: a new output is added to both, here)."""
+    wf = o.fuel_flow_pph
+    return (o.n1_pct, o.n2_pct, o.thrust_lbf, wf / 3600.0, wf, o.egt_degR / 1.8 - 273.15,
+            1.0 if o.phase_code == RUN else 0.0, float(o.phase_code), float(model_code))
+
+
 FORCE = ("external_reactions/engine{i}/magnitude", "out", "lbf", "-20000..80000",
          "force applied by JSBSim at the engine location along its thrust axis")
 FLIGHT_INPUTS = (
@@ -209,7 +210,6 @@ class Bridge:
             self.engines.append(EngineNodes(*cmds, tuple(node(p.format(i=i))
                                                         for p, *_ in ENGINE_OUTPUTS),
                                             node(FORCE[0].format(i=i))))
-        self.getters = tuple(g for *_, g in ENGINE_OUTPUTS)
         self.feed = sorted(set(feed_tanks))            # the tanks the engines burn from
         self.feed_nodes = tuple(node(TANK[0].format(j=j)) for j in self.feed)
         self.flight = tuple(node(p) for p, *_ in FLIGHT_INPUTS)
@@ -352,10 +352,9 @@ class Bridge:
     # ------------------------------------------------------------- writes
     def write(self, outs, codes, forces_lbf) -> None:
         """Every engine output and force, once."""
-        getters = self.getters
         for e, o, m, f in zip(self.engines, outs, codes, forces_lbf):
-            for n, g in zip(e.outputs, getters):
-                n.set_double_value(g(o, m))
+            for n, v in zip(e.outputs, engine_output_values(o, m)):
+                n.set_double_value(v)
             e.force.set_double_value(f)
 
     def set_feed_contents(self, lbm: list[float]) -> None:

@@ -92,8 +92,10 @@ class Propulsion:
 
     # ------------------------------------------------------------- inputs
     def _faces(self) -> None:
-        """Which engines share an inlet recovery (the engine face is computed once for each)."""
-        recs = [self.engine(i).p.inlet_recovery for i in range(self.n)]
+        """After any change of model: the model each engine runs on, and which engines share an
+        inlet recovery (the engine face is computed once for each)."""
+        self._running_on = [self.engine(i) for i in range(self.n)]
+        recs = [m.p.inlet_recovery for m in self._running_on]
         self._recoveries = tuple(sorted(set(recs)))
         self._face_of = [self._recoveries.index(r) for r in recs]
 
@@ -196,8 +198,7 @@ class Propulsion:
         fcs = self._flight(amb)
         fuel = self._fuel_available(tank_lbm)
         left = list(tank_lbm) if tank_lbm is not None and self.feed_tanks is not None else None
-        for i in range(self.n):
-            m = self.engine(i)
+        for i, m in enumerate(self._running_on):
             if fuel[i] == self.starved[i]:              # starvation changes: said once
                 self.starved[i] = not fuel[i]
                 self.events.append((t_s, f"engine {i}: feed tank {self.feed_tanks[i]} "

@@ -72,7 +72,12 @@ def test_icd_and_bridge_agree():
     tables = bridge.ENGINE_COMMANDS + bridge.ENGINE_OUTPUTS + (bridge.FORCE,) + bridge.SIMULATION \
         + bridge.AUTOPILOT \
         + bridge.FLIGHT_INPUTS + (bridge.TANK,)
-    assert documented == {t[0]: tuple(t[1:5]) for t in tables}
+    assert documented == {t[0]: tuple(t[1:]) for t in tables}
+    from plugin.interfaces import outputs
+    from plugin.engines import load_engine
+    from plugin.interfaces import engine_inputs
+    d = load_engine("gexx").initial_state(engine_inputs(100.0, 14.696, 518.67, 14.696))[1]
+    assert len(bridge.engine_output_values(outputs(d), 0)) == len(bridge.ENGINE_OUTPUTS)
 
 
 def test_a_property_outside_the_icd_is_refused(tmp_path):

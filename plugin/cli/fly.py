@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 from ..app import Flight, FlightOptions, FrameCost
-from ..bridge import AIRCRAFT_OUTPUTS, ENGINE_OUTPUTS
+from ..bridge import AIRCRAFT_OUTPUTS, ENGINE_OUTPUTS, engine_output_values
 from ..interfaces import Sink
 from ..metrics import SlamLog
 from ..paths import logs_dir
@@ -58,7 +58,6 @@ class CsvSink(Sink):
         self.stream = stream
         self.every = every
         self.writer = csv.writer(stream, lineterminator="\n")
-        self.getters = tuple(g for *_, g in ENGINE_OUTPUTS)
         self.writer.writerow(["time_s"] + [p.format(i=i) for i in range(n_engines)
                                            for p, *_ in ENGINE_OUTPUTS]
                              + list(AIRCRAFT_OUTPUTS) + ["fuel_total_lbs"])
@@ -68,7 +67,7 @@ class CsvSink(Sink):
             return
         row = [flight.t_s]
         for o, m in zip(flight.prop.outs, flight.prop.codes()):
-            row += [g(o, m) for g in self.getters]
+            row += engine_output_values(o, m)
         self.writer.writerow([fmt(v) for v in row + list(flight.aircraft())])
 
     def close(self) -> None:
