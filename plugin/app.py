@@ -97,7 +97,8 @@ class Flight:
     then call `frame()` until it returns False (or `run()`)."""
 
     def __init__(self, script: Path, inst: Installation, bridge: Bridge, prop: Propulsion,
-                 realtime: bool = False) -> None:
+                 realtime: bool = False, *, trimmed: bool = False,
+                 end_s: float | None = None, running_at_start: list[bool] | None = None) -> None:
         self.script = script
         self.inst = inst
         self.bridge = bridge
@@ -111,7 +112,9 @@ class Flight:
         self.t_s = bridge.sim_time()
         self.last_t_s = self.t_s
         self.controls = bridge.all_controls()
-        self.trimmed = False
+        self.trimmed = trimmed
+        self.end_s = end_s                            # the runscript's end time, if it says
+        self.running_at_start = running_at_start or [True] * prop.n
         self.events: list[tuple[float, str]] = []     # this frame's events (sinks read them)
         self.propulsion_events: list[tuple[float, str]] = []   # of which the propulsion's own
         self._n_prop_events = 0
@@ -163,11 +166,8 @@ class Flight:
         except ValueError as exc:
             raise ConfigError(str(exc)) from None
         bridge.write(prop.outs, prop.codes(), prop.forces_lbf)
-        flight = cls(script, inst, bridge, prop, opts.realtime)
-        flight.trimmed = trim
-        flight.end_s = info.end_s
-        flight.running_at_start = running
-        return flight
+        return cls(script, inst, bridge, prop, opts.realtime, trimmed=trim, end_s=info.end_s,
+                   running_at_start=running)
 
     def add_sink(self, sink: "Sink") -> None:
         sink.begin(self)

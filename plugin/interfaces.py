@@ -114,6 +114,12 @@ class EngineInputs(NamedTuple):
     health: Health = NEW
     sensed: Sensed = TRUE_SENSORS
 
+    def describe(self) -> str:
+        """The condition in words, for messages."""
+        f, c = self.flight, self.command
+        return (f"lever {c.lever:g}, P2 {f.p2_psia:.3f} psia, T2 {f.t2_degR:.2f} degR, Pamb "
+                f"{f.pamb_psia:.3f} psia, M{f.mach:.2f}")
+
     @property
     def fuel_on(self) -> bool:
         """Fuel reaches the burner's manifold: the fuel lever is open and the tank gives fuel."""

@@ -633,7 +633,7 @@ class TurbofanEngine:
             _, ev = self._steady_residuals(z, inp, loop)
             if c.steady_admissible(loop, inp, ev.out, p.n1_design_rpm, p.n2_design_rpm):
                 return list(z), loop
-        raise RuntimeError(f"{p.name}: no steady state found at {inp}"
+        raise RuntimeError(f"{p.name}: no steady state found at {inp.describe()}"
                            + (f" ({last_err})" if last_err else ""))
 
     def _steady_residuals(self, z, inp, loop):

@@ -554,4 +554,4 @@ class GexxEngine:
             return newton(lambda z: self._residuals(z, inp, fixed)[0], x, tol, accept=1e-6,
                           admissible=lambda z: bool(np.all(z[positive] > 0)))
         except RuntimeError as exc:
-            raise RuntimeError(f"{self.p.name}: {exc} at {inp}") from None
+            raise RuntimeError(f"{self.p.name}: {exc} at {inp.describe()}") from None

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import itertools
 
-from ..atmosphere import flight_condition
-from ..interfaces import engine_inputs, with_command, with_lever
+from ..interfaces import with_lever
 from ..metrics import response_times
 from . import Band, Plot, QtgTest, Result, Series
+from .runs import fly, inputs_at
 
 ENGINE = "cf6-class"
 RATED_LBF = 58000.0
@@ -47,8 +47,7 @@ def running_models(ctx):
 
 
 def condition(model, alt_ft: float, mach: float, lever: float = 0.0):
-    fc = flight_condition(alt_ft, mach, 0.0, model.p.inlet_recovery)
-    return engine_inputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach)
+    return inputs_at(model, alt_ft, mach, lever)
 
 
 # ------------------------------------------------------------------ steady grid
@@ -182,31 +181,10 @@ def switch_figures(ctx, times=SWITCH_TIMES_S) -> list[dict]:
 
 
 # ------------------------------------------------------------------ below idle
-def _apply(inp, kv):
-    """inp with the commands of kv and its start-air pressure (start_air_psia)."""
-    kv = dict(kv)
-    if "start_air_psia" in kv:
-        inp = inp._replace(supply=inp.supply._replace(start_air_psia=kv.pop("start_air_psia")))
-    return with_command(inp, **kv)
-
-
 def _fly(m, alt, mach, running, events, until, dt=SUB_DT_S):
-    fc = flight_condition(alt, mach, 0.0, m.p.inlet_recovery)
-    inp = engine_inputs(0.0, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach,
-                        cutoff=not running)
-    for te, kv in events:
-        if te == 0:
-            inp = _apply(inp, kv)
-    s, o = m.initial_state(inp, running=running)
-    rows = [(0.0, o)]
-    for k in range(1, int(round(until / dt)) + 1):
-        t = (k - 1) * dt
-        for te, kv in events:
-            if te > 0 and te - dt / 2 <= t < te + dt / 2:
-                inp = _apply(inp, kv)
-        s, o = m.step(s, inp, dt)
-        rows.append((k * dt, o))
-    return rows
+    """One engine from rest or running, throttle idle, through events (plugin/qtg/runs.py)."""
+    return fly(m, inputs_at(m, alt, mach, 0.0, cutoff=not running), events, until, running,
+               dt)
 
 
 def _first(rows, pred):

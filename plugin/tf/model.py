@@ -343,7 +343,7 @@ class TFEngine:
             if c.steady_admissible(loop, inp, out, n1d, n2d):
                 return s, out
         if last is None:
-            raise RuntimeError(f"{self.p.name}: no steady state at {inp}")
+            raise RuntimeError(f"{self.p.name}: no steady state at {inp.describe()}")
         return last
 
     def state_at(self, inp: EngineInputs, wf_pph: float, n1c=None, n2c=None, tmc=None):
