@@ -8,6 +8,9 @@ import hashlib
 from pathlib import Path
 
 GENERATED = ("tf.toml", "tf_subidle.toml")      # the generator's outputs: not engine data
+# the data of the systems around the engine (plugin/systems/): not what the TF model is made of
+SYSTEMS_DATA = ("oil.toml", "reverser.toml", "start_air.toml", "autostart.toml",
+                "indications.toml")
 # fuel flows, as fractions of the steady one, at which the rates and outputs are tabulated
 # (speeds held): the large-signal response of a slam, whose acceleration and deceleration
 # schedules reach 3 and 0.3 times the steady fuel at altitude (4.5.3.5: nonlinear methods)
@@ -30,13 +33,13 @@ OFFTAKE_REF_HP = 200.0
 
 
 def data_hash(folder: Path) -> str:
-    """sha256 over the engine's data files (not the generated TF data): the folder's own, and
-    those its engine.toml [files] table names elsewhere (cf6-class reads maps from ../gexx/), so
-    that a change to either makes the TF data stale."""
+    """sha256 over the engine's data files (not the generated TF data, nor its systems' data):
+    the folder's own, and those its engine.toml [files] table names elsewhere (cf6-class reads
+    maps from ../gexx/), so that a change to either makes the TF data stale."""
     import tomllib
     h = hashlib.sha256()
     for f in sorted(folder.iterdir()):
-        if f.is_file() and f.suffix == ".toml" and f.name not in GENERATED:
+        if f.is_file() and f.suffix == ".toml" and f.name not in GENERATED + SYSTEMS_DATA:
             h.update(f.name.encode())
             h.update(f.read_bytes())
     try:
