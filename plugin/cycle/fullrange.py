@@ -311,8 +311,7 @@ class FullRangeEngine:
         tm = s.tm_burner_degR + s.qpc_btu_s * dt_s / lp.burner.metal_capacity_btu_degR
         n_idle = self.ad.idle_n2_rpm(self, inp)
         wf = self._start_fuel(s, inp, n2, n_idle)
-        ph = transitions(self._limits, s, inp, n2, 0.0, d.handover.up_frac_of_idle * n_idle, wf,
-                         dt_s)
+        ph = transitions(self._limits, s, inp, n2, 0.0, self._n2_up_rpm(inp, n_idle), wf, dt_s)
         engaged, lit = ph.starter_engaged, ph.lit
         sa = inp.supply.start_air_psia
         supply = d.starter.normal_supply_psia if sa is None else sa
@@ -374,6 +373,15 @@ class FullRangeEngine:
         if self.low_params.turbofan:
             return ([r1, min(r1, r2), s.x[2], s.x[3]], [r1, min(r1, r2), pr, pr])
         return ([r2, s.x[1]], [r2, pr])
+
+    def _n2_up_rpm(self, inp: EngineInputs, n_idle: float) -> float:
+        """The N2 at which a lit engine joins the full model: up_frac_of_idle of the idle the
+        control holds, or of the anchor's corrected idle speed at this inlet temperature if that
+        comes first (on a cold day the start governor's droop leaves the physical N2 short of
+        the first, while the full model's maps, which are in corrected speed, hold there)."""
+        up = self.data.handover.up_frac_of_idle
+        corrected = self.anchor["n2_idle_rpm"] * math.sqrt(inp.flight.t2_degR / T_SL_DEGR)
+        return up * (n_idle if n_idle < corrected else corrected)
 
     def _to_full(self, s: FullRangeState, inp: EngineInputs, out) -> FullRangeState:
         """Hand the lit engine near idle to the full model: its steady idle at this flight

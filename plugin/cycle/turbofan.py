@@ -187,6 +187,11 @@ class TurbofanOutputs(NamedTuple):
     def fuel_flow_pph(self) -> float:
         return self.wf_pph
 
+    @property
+    def w_bypass_lbm_s(self) -> float:
+        """The fan stream's flow (what a thrust reverser turns)."""
+        return self.w_bypass_exit_lbm_s
+
 
 class _Eval(NamedTuple):
     err: tuple
@@ -557,7 +562,8 @@ class TurbofanEngine:
                                         hl_l, s.idx_hpt, s.idx_lpt, inp)
                 if ev.out.residual_max < tol:
                     break
-                x = self._limited(x, (_inverse(jac) @ np.array(ev.err)).tolist())
+                x = self._damped(x, (_inverse(jac) @ np.array(ev.err)).tolist(), ev, s, hl_h,
+                                 hl_l, inp)
             else:
                 raise RuntimeError("balance did not converge")
             if abs(ev.hl_hpt - hl_h) < 1e-10 and abs(ev.hl_lpt - hl_l) < 1e-10:
@@ -569,6 +575,24 @@ class TurbofanEngine:
                 return new, out
             hl_h, hl_l = ev.hl_hpt, ev.hl_lpt
         raise RuntimeError("turbine loss guesses did not converge")
+
+    def _damped(self, x, dx, ev, s, hl_h, hl_l, inp):
+        """The Newton step of a rebalance, halved until the largest continuity error falls (a
+        full step that overshoots can cycle between two points: seen at a cold-day hand-up
+        from the low-speed model, HPT pressure ratio 2.78 <-> 3.08)."""
+        r0 = ev.out.residual_max
+        x_full = self._limited(x, dx)              # the step within its limits, then halved
+        for k in range(6):
+            f = 0.5 ** k
+            x_new = tuple(a + f * (b - a) for a, b in zip(x, x_full))
+            try:
+                r = self.evaluate(x_new, s.n1_rpm, s.n2_rpm, s.wf_pph, s.tm_burner_degR, hl_h,
+                                  hl_l, s.idx_hpt, s.idx_lpt, inp).out.residual_max
+            except OFF_MAP:
+                continue
+            if r < r0:
+                return x_new
+        return x_full
 
     # ----------------------------------------------------------------- steady state
     def initial_state(self, inp: EngineInputs, *, running: bool = True, tol: float = 1e-10):
