@@ -27,6 +27,7 @@ from .propulsion import Propulsion
 
 
 _NONE: tuple = ()
+LEVER_STILL_S = 0.5       # a throttle still this long ends a movement (one event per movement)
 
 
 class FrameCost(NamedTuple):
@@ -119,6 +120,7 @@ class Flight:
         self.propulsion_events: list[tuple[float, str]] = []   # of which the propulsion's own
         self._n_prop_events = 0
         self._last_cmd = list(self.controls)
+        self._moving: list = [None] * prop.n           # throttle movements in progress
         self._last_phase = [o.phase for o in prop.outs]
         self._last_ap = self.ap_modes = bridge.ap_modes()
         self._aircraft = None
@@ -159,13 +161,14 @@ class Flight:
         running = [bridge.set_running(i) for i in range(prop.n)]
         controls = bridge.all_controls()
         try:
-            prop.start(bridge.ambient(), controls, running, bridge.feed_contents())
+            side = bridge.side()
+            prop.start(bridge.ambient(), controls, running, bridge.feed_contents(), side)
             if prop.mode == "auto":
                 prop.calibrate(bridge.dt_s)      # the models may change: start again
-                prop.start(bridge.ambient(), controls, running, bridge.feed_contents())
+                prop.start(bridge.ambient(), controls, running, bridge.feed_contents(), side)
         except ValueError as exc:
             raise ConfigError(str(exc)) from None
-        bridge.write(prop.outs, prop.codes(), prop.forces_lbf)
+        bridge.write(prop.outs, prop.codes(), prop.forces_lbf, prop.systems, prop.duct_psig)
         return cls(script, inst, bridge, prop, opts.realtime, trimmed=trim, end_s=info.end_s,
                    running_at_start=running)
 
@@ -183,10 +186,11 @@ class Flight:
         amb = b.ambient()
         controls = b.all_controls()
         tanks = b.feed_contents()
+        side = b.side()
         t1 = time.perf_counter()
-        left = prop.step(t, self.dt_s, amb, controls, tanks)
+        left = prop.step(t, self.dt_s, amb, controls, tanks, side)
         t2 = time.perf_counter()
-        b.write(prop.outs, prop.codes(), prop.forces_lbf)
+        b.write(prop.outs, prop.codes(), prop.forces_lbf, prop.systems, prop.duct_psig)
         if left is not None:
             b.set_feed_contents(left)
         t3 = time.perf_counter()
@@ -233,19 +237,22 @@ class Flight:
             ev = self.events = []
         for i, c in enumerate(controls):
             last = self._last_cmd[i]
-            if c == last:
-                pass
-            else:
-                moved = abs(c.throttle_norm - last.throttle_norm) >= 0.05
-                if moved:
-                    ev.append((t, f"engine {i}: throttle {last.throttle_norm:.2f} -> "
-                                  f"{c.throttle_norm:.2f}"))
-                for name, was, now in zip(("fuel cutoff", "starter", "ignition"), last[1:],
-                                          c[1:]):
+            if c != last:
+                if c.throttle_norm != last.throttle_norm:
+                    self._lever_moved(i, t, last.throttle_norm)
+                for name, was, now in zip(("fuel cutoff", "starter", "ignition"), last[1:4],
+                                          c[1:4]):
                     if was != now:
                         ev.append((t, f"engine {i}: {name} {'on' if now else 'off'}"))
-                if moved or c[1:] != last[1:]:
-                    self._last_cmd[i] = c
+                if c.autostart != last.autostart:
+                    ev.append((t, f"engine {i}: autostart {'armed' if c.autostart else 'off'}"))
+                if (c.reverser_cmd_norm > 0.0) != (last.reverser_cmd_norm > 0.0):
+                    ev.append((t, f"engine {i}: reverser "
+                                  + ("deploy" if c.reverser_cmd_norm > 0.0 else "stow")))
+                self._last_cmd[i] = c
+            mv = self._moving[i]
+            if mv is not None and t - mv[2] >= LEVER_STILL_S:
+                ev.append(self._movement(i))
             ph = prop.outs[i].phase
             if ph != self._last_phase[i]:
                 ev.append((t, f"engine {i}: {self._last_phase[i]} -> {ph}"))
@@ -256,6 +263,19 @@ class Flight:
                 if was != now:
                     ev.append((t, f"autopilot {name} {'engaged' if now >= 0.5 else 'off'}"))
             self._last_ap = ap
+
+    def _lever_moved(self, i: int, t: float, was: float) -> None:
+        """A throttle movement: from its first change until the lever has been still for
+        LEVER_STILL_S it is one movement, said once (its start, end and duration)."""
+        mv = self._moving[i]
+        self._moving[i] = (t, was, t) if mv is None else (mv[0], mv[1], t)
+
+    def _movement(self, i: int) -> tuple[float, str]:
+        t0, was, t_last = self._moving[i]
+        self._moving[i] = None
+        now = self._last_cmd[i].throttle_norm
+        return (t0, f"engine {i}: throttle {was:.2f} -> {now:.2f}"
+                    + (f" over {t_last - t0:.1f} s" if t_last - t0 >= 0.05 else ""))
 
     # ------------------------------------------------------------- the whole flight
     def run(self, progress=None) -> bool:
@@ -273,6 +293,9 @@ class Flight:
             self.close()
 
     def close(self) -> None:
+        late = [self._movement(i) for i in range(self.prop.n) if self._moving[i] is not None]
         for s in self.sinks:
+            if late:
+                s.late_events(self, late)   # a lever still moving when the flight ended
             s.close()
         self.sinks = []

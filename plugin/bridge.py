@@ -18,7 +18,7 @@ from typing import Callable, NamedTuple
 
 from .config import ConfigError
 from .interfaces import PHASE_CODES
-from .interfaces import Ambient, Controls
+from .interfaces import AircraftSide, Ambient, Controls
 from .units import FT_PER_M, KT_PER_FT_S
 
 RUN = PHASE_CODES["run"]
@@ -31,7 +31,70 @@ ENGINE_COMMANDS = (
     ("propulsion/engine[{i}]/ignition-cmd", "in", "-", "0/1", "ignition switch"),
     ("propulsion/engine[{i}]/set-running", "in", "-", "0/1",
      "1 before or at the first frame: the engine starts running, balanced at its throttle"),
+    ("propulsion/engine[{i}]/autostart-cmd", "in", "-", "0/1",
+     "autostart armed: the starter switch starts the EEC's whole start sequence"),
+    ("fcs/reverser-cmd-norm[{i}]", "in", "-", "0..1",
+     "thrust reverser: 0 stowed; above 0 deploy; deployed, reverse idle (0) to maximum (1)"),
 )
+# what the systems around each engine give (plugin/installed.py): true values first, then the
+# cockpit's (through the sensors), then the EICAS alerts (0/1)
+SYSTEM_OUTPUTS = (
+    ("propulsion/engine[{i}]/oil-pressure-psi", "out", "psi", "0..200", "oil pressure (true)"),
+    ("propulsion/engine[{i}]/oil-temperature-degC", "out", "degC", "-60..200",
+     "oil temperature at the supply pump inlet (true)"),
+    ("propulsion/engine[{i}]/oil-quantity-qt", "out", "qt", "0..30", "oil in the tank (true)"),
+    ("propulsion/engine[{i}]/reverser-position-norm", "out", "-", "0..1",
+     "reverser sleeve: 0 stowed, 1 deployed"),
+    ("propulsion/engine[{i}]/start-valve-open", "out", "-", "0..1", "start valve opening"),
+    ("propulsion/engine[{i}]/indicated/n1", "out", "%", "0..130", "N1 as the EICAS shows it"),
+    ("propulsion/engine[{i}]/indicated/n2", "out", "%", "0..130", "N2 as the EICAS shows it"),
+    ("propulsion/engine[{i}]/indicated/egt-degC", "out", "degC", "-60..1200",
+     "EGT through the thermocouples' lag"),
+    ("propulsion/engine[{i}]/indicated/fuel-flow-pph", "out", "lbm/h", "0..30000",
+     "fuel flow indication (lags about 2 s)"),
+    ("propulsion/engine[{i}]/indicated/oil-pressure-psi", "out", "psi", "0..200",
+     "oil pressure transmitter"),
+    ("propulsion/engine[{i}]/indicated/oil-temperature-degC", "out", "degC", "-60..200",
+     "oil temperature probe"),
+    ("propulsion/engine[{i}]/indicated/oil-quantity-qt", "out", "qt", "0..30",
+     "oil quantity (damped)"),
+    ("propulsion/engine[{i}]/indicated/vibration-n1", "out", "units", "0..5",
+     "fan vibration (AVM)"),
+    ("propulsion/engine[{i}]/indicated/vibration-n2", "out", "units", "0..5",
+     "core vibration (AVM)"),
+    ("propulsion/engine[{i}]/indicated/egt-max-degC", "out", "degC", "-60..1200",
+     "the highest indicated EGT remembered"),
+    ("propulsion/engine[{i}]/alert/eng-fail", "out", "-", "0/1",
+     "ENG FAIL: below sustainable idle in flight with fuel on"),
+    ("propulsion/engine[{i}]/alert/oil-pressure-low", "out", "-", "0/1", "oil pressure low"),
+    ("propulsion/engine[{i}]/alert/oil-temperature", "out", "-", "0/1",
+     "oil temperature above its limit"),
+    ("propulsion/engine[{i}]/alert/oil-filter-bypass", "out", "-", "0/1",
+     "oil filter impending bypass"),
+    ("propulsion/engine[{i}]/alert/reverser-unlocked", "out", "-", "0/1",
+     "reverser unlocked and not deployed (amber REV)"),
+    ("propulsion/engine[{i}]/alert/reverser-deployed", "out", "-", "0/1",
+     "reverser deployed (green REV)"),
+    ("propulsion/engine[{i}]/alert/starter-cutout", "out", "-", "0/1",
+     "STARTER CUTOUT: the start valve open above the cut-out speed"),
+    ("propulsion/engine[{i}]/alert/egt-exceedance", "out", "-", "0/1",
+     "EGT above the limit in force (latched)"),
+    ("propulsion/engine[{i}]/alert/autostart-fault", "out", "-", "0/1",
+     "the autostart gave up"),
+)
+PNEUMATIC_INPUTS = (
+    ("pneumatic/apu-bleed-cmd", "in", "-", "0/1", "APU bleed to the duct (default 1)"),
+    ("pneumatic/ground-air-cmd", "in", "-", "0/1",
+     "ground cart connected (effective only at rest on the ground; default 0)"),
+    ("pneumatic/engine-bleed-cmd[{i}]", "in", "-", "0/1",
+     "engine i's bleed to the duct: cross-bleed for the others' starts (default 1)"),
+)
+PNEUMATIC_DEFAULTS = {"pneumatic/apu-bleed-cmd": 1.0, "pneumatic/ground-air-cmd": 0.0,
+                      "pneumatic/engine-bleed-cmd[{i}]": 1.0}
+DUCT = ("pneumatic/duct-pressure-psig", "out", "psig", "0..100", "start-air duct pressure")
+GROUND = ("gear/unit[{j}]/WOW", "in", "-", "0/1",
+          "JSBSim's weight on wheels of each gear unit: on the ground if any (reverser interlock)")
+AT_REST_FPS = 3.4             # ground speed below 2 kt: at rest (a ground cart can be connected)
 ENGINE_OUTPUTS = (
     ("propulsion/engine[{i}]/n1", "out", "%", "0..130", "fan (low-pressure) spool speed"),
     ("propulsion/engine[{i}]/n2", "out", "%", "0..130", "core (high-pressure) spool speed"),
@@ -44,6 +107,20 @@ ENGINE_OUTPUTS = (
     ("propulsion/engine[{i}]/phase", "out", "-", "0..9", "regime code (see the table below)"),
     ("propulsion/engine[{i}]/model", "out", "-", "0/1", "engine model: 0 aerothermo, 1 TF"),
 )
+
+
+def _c(t_degR: float) -> float:
+    return t_degR / 1.8 - 273.15
+
+
+def system_output_values(s) -> tuple:
+    """The values of SYSTEM_OUTPUTS, in the table's order, from an InstalledOutputs."""
+    oil, r, v, ind, a = s.oil, s.reverser, s.valve, s.indicated, s.alerts
+    return (oil.pressure_psid, _c(oil.temperature_degR), oil.quantity_qt,
+            0.0 if r is None else r.position_norm, v.valve_open_norm,
+            ind.n1_pct, ind.n2_pct, _c(ind.egt_degR), ind.fuel_flow_pph, ind.oil_pressure_psid,
+            _c(ind.oil_temperature_degR), ind.oil_quantity_qt, ind.vibration_n1,
+            ind.vibration_n2, _c(ind.egt_max_degR)) + tuple(1.0 if x else 0.0 for x in a)
 
 
 def engine_output_values(o, model_code: int) -> tuple:
@@ -89,14 +166,15 @@ MOTION_OUTPUTS = ("velocities/vc-kts", "velocities/vg-fps", "attitude/psi-deg", 
                   "aero/beta-deg", "position/distance-from-start-mag-mt",
                   "fcs/left-brake-cmd-norm", "fcs/right-brake-cmd-norm")
 PLUGIN_PREFIXES = ("propulsion/engine[", "external_reactions/engine", "fcs/throttle-cmd-norm[",
-                   "ap/")
+                   "fcs/reverser-cmd-norm[", "ap/", "pneumatic/")
 
 
 def icd_names(n_engines: int, n_tanks: int = 64) -> set[str]:
     """Every property name of the ICD for this many engines."""
     names = {p.format(i=i) for i in range(n_engines)
-             for p, *_ in ENGINE_COMMANDS + ENGINE_OUTPUTS + (FORCE,)}
-    names |= {p for p, *_ in FLIGHT_INPUTS + SIMULATION + AUTOPILOT}
+             for p, *_ in ENGINE_COMMANDS + ENGINE_OUTPUTS + SYSTEM_OUTPUTS + PNEUMATIC_INPUTS
+             + (FORCE,)}
+    names |= {p for p, *_ in FLIGHT_INPUTS + SIMULATION + AUTOPILOT + (DUCT,)}
     names |= {TANK[0].format(j=j) for j in range(n_tanks)}
     return names
 
@@ -187,11 +265,15 @@ class EngineNodes:
     starter: object
     ignition: object
     set_running: object
+    autostart: object
+    reverser: object
     outputs: tuple
     force: object
+    system_outputs: tuple
+    bleed: object
 
 
-SWITCH_NAMES = ("cutoff", "starter", "ignition", "set-running")
+SWITCH_NAMES = ("cutoff", "starter", "ignition", "set-running", "autostart")
 
 
 class Bridge:
@@ -207,9 +289,19 @@ class Bridge:
         self.engines = []
         for i in range(len(feed_tanks)):
             cmds = [node(p.format(i=i)) for p, *_ in ENGINE_COMMANDS]
-            self.engines.append(EngineNodes(*cmds, tuple(node(p.format(i=i))
-                                                        for p, *_ in ENGINE_OUTPUTS),
-                                            node(FORCE[0].format(i=i))))
+            self.engines.append(EngineNodes(
+                *cmds, tuple(node(p.format(i=i)) for p, *_ in ENGINE_OUTPUTS),
+                node(FORCE[0].format(i=i)),
+                tuple(node(p.format(i=i)) for p, *_ in SYSTEM_OUTPUTS),
+                node(PNEUMATIC_INPUTS[2][0].format(i=i))))
+        for name, v in PNEUMATIC_DEFAULTS.items():
+            for i in range(len(feed_tanks)):
+                node(name.format(i=i)).set_double_value(v)
+        self.apu_bleed = node(PNEUMATIC_INPUTS[0][0])
+        self.ground_air = node(PNEUMATIC_INPUTS[1][0])
+        self.duct = node(DUCT[0])
+        self.wow: tuple = ()                 # the gear units' (after the model is loaded)
+        self._vg = node("velocities/vg-fps")
         self.feed = sorted(set(feed_tanks))            # the tanks the engines burn from
         self.feed_nodes = tuple(node(TANK[0].format(j=j)) for j in self.feed)
         self.flight = tuple(node(p) for p, *_ in FLIGHT_INPUTS)
@@ -288,6 +380,8 @@ class Bridge:
         """The aircraft's tanks and autopilot properties, once the model is loaded."""
         names = [TANK[0].format(j=j) for j in range(64)]
         self.tanks = tuple(self._pm.get_node(n, False) for n in names if self._pm.hasNode(n))
+        wow = [GROUND[0].format(j=j) for j in range(64)]
+        self.wow = tuple(self._pm.get_node(n, False) for n in wow if self._pm.hasNode(n))
         if all(self._pm.hasNode(p) for p, *_ in AUTOPILOT):
             self.ap = tuple(self._pm.get_node(p, False) for p, *_ in AUTOPILOT)
             self.ap_surfaces = tuple(tuple(self._pm.get_node(p, True) for p in names)
@@ -308,10 +402,11 @@ class Bridge:
 
     def _out_of_range(self, i: int, what: str, v: float, used: float) -> None:
         name = (ENGINE_COMMANDS[0][0] if what == "throttle" else
+                ENGINE_COMMANDS[-1][0] if what == "reverser" else
                 ENGINE_COMMANDS[1 + SWITCH_NAMES.index(what)][0]).format(i=i)
         if self.warn is not None and name not in self._warned:
             self._warned.add(name)
-            rng = "0..1" if what == "throttle" else "0 or 1"
+            rng = "0..1" if what in ("throttle", "reverser") else "0 or 1"
             self.warn(f"{name} = {v:g} is outside {rng}; used as {used:g}")
 
     def controls(self, i: int) -> Controls:
@@ -321,9 +416,23 @@ class Bridge:
             used = min(max(thr, 0.0), 1.0) if thr == thr else 0.0
             self._out_of_range(i, "throttle", thr, used)
             thr = used
+        rv = e.reverser.get_double_value()
+        if not 0.0 <= rv <= 1.0:
+            used = min(max(rv, 0.0), 1.0) if rv == rv else 0.0
+            self._out_of_range(i, "reverser", rv, used)
+            rv = used
         return Controls(thr, self._switch(i, "cutoff", e.cutoff),
                         self._switch(i, "starter", e.starter),
-                        self._switch(i, "ignition", e.ignition))
+                        self._switch(i, "ignition", e.ignition), rv,
+                        self._switch(i, "autostart", e.autostart))
+
+    def side(self) -> AircraftSide:
+        """On the ground (any gear unit's weight on wheels), at rest, the pneumatic sources."""
+        on_ground = any(n.get_double_value() >= 0.5 for n in self.wow)
+        return AircraftSide(on_ground, on_ground and self._vg.get_double_value() < AT_REST_FPS,
+                            self.apu_bleed.get_double_value() >= 0.5,
+                            self.ground_air.get_double_value() >= 0.5,
+                            tuple(e.bleed.get_double_value() >= 0.5 for e in self.engines))
 
     def _switch(self, i: int, what: str, node) -> bool:
         v = node.get_double_value()
@@ -350,12 +459,17 @@ class Bridge:
         return _motion(self.sim_time(), self.motion_nodes)
 
     # ------------------------------------------------------------- writes
-    def write(self, outs, codes, forces_lbf) -> None:
-        """Every engine output and force, once."""
+    def write(self, outs, codes, forces_lbf, systems=None, duct_psig: float = 0.0) -> None:
+        """Every engine output, its systems' outputs and force, once."""
         for e, o, m, f in zip(self.engines, outs, codes, forces_lbf):
             for n, v in zip(e.outputs, engine_output_values(o, m)):
                 n.set_double_value(v)
             e.force.set_double_value(f)
+        if systems is not None:
+            for e, s in zip(self.engines, systems):
+                for n, v in zip(e.system_outputs, system_output_values(s)):
+                    n.set_double_value(v)
+            self.duct.set_double_value(duct_psig)
 
     def set_feed_contents(self, lbm: list[float]) -> None:
         for n, v in zip(self.feed_nodes, lbm):

@@ -103,3 +103,18 @@ def _load_scaled(folder: Path, top: Section, seen: tuple[Path, ...]):
         return FullRangeEngine(full, base.data, base.ad)
     return scale_engine(base, name=name, flow_factor=k, rated_thrust_lbf=f,
                         mass_exponent=mass_exp, base_name=str(base_ref))
+
+
+def systems_folder(name_or_path: str | Path) -> Path:
+    """The folder whose systems data (oil.toml, start_air.toml, ...) an engine uses: its own, or
+    for a flow-scaled engine without its own, its base's (the systems are not scaled: said in
+    engines/README.md)."""
+    folder = resolve_engine_dir(name_or_path)
+    if (folder / "start_air.toml").is_file():
+        return folder
+    top = open_section(folder / "engine.toml")
+    if top.data.get("kind") != "scaled":
+        return folder                          # the loaders name the missing file
+    ref = str(top.data.get("base", ""))
+    base = folder / ref if (folder / ref / "engine.toml").is_file() else ref
+    return systems_folder(base)

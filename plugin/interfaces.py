@@ -28,11 +28,26 @@ class Ambient(NamedTuple):
 
 
 class Controls(NamedTuple):
-    """The crew's controls of one engine as the cockpit gives them (throttle 0..1)."""
+    """The crew's controls of one engine as the cockpit gives them (throttle 0..1; reverser:
+    0 stowed, above 0 deploy, deployed 0..1 from reverse idle to maximum reverse)."""
     throttle_norm: float
     cutoff: bool = False
     starter: bool = False
     ignition: bool = False
+    reverser_cmd_norm: float = 0.0
+    autostart: bool = False
+
+
+class AircraftSide(NamedTuple):
+    """What the aircraft tells the engines' systems: on the ground (weight on wheels or radio
+    altitude below 10 ft), at rest on the ground (a ground cart can be connected), and the
+    pneumatic sources the crew has selected (engine_bleed: per engine; None: every engine's
+    bleed valve open, the normal in-flight configuration)."""
+    on_ground: bool = False
+    at_rest: bool = False
+    apu_bleed: bool = True
+    ground_air: bool = False
+    engine_bleed: tuple | None = None
 
 
 # ------------------------------------------------------------------------------ inputs
@@ -166,6 +181,9 @@ class EngineOutputs(NamedTuple):
     lit: bool
     starter_engaged: bool
     off_map: bool
+    thrust_core_lbf: float        # net thrust of the core stream (each stream less its ram drag)
+    thrust_bypass_lbf: float      # of the fan stream, its nozzle clear (0 for a turbojet)
+    w_bypass_lbm_s: float         # the fan stream's flow (what a thrust reverser turns)
     detail: object
 
 
@@ -173,7 +191,7 @@ def outputs(d) -> EngineOutputs:
     """The common record of a model's detail outputs."""
     return EngineOutputs(d.n1_pct, d.n2_pct, d.thrust_lbf, d.fuel_flow_pph, d.egt_degR,
                          d.p3_psia, d.phase, PHASE_CODES[d.phase], d.lit, d.starter_engaged,
-                         d.off_map, d)
+                         d.off_map, d.thrust_core_lbf, d.thrust_bypass_lbf, d.w_bypass_lbm_s, d)
 
 
 # ------------------------------------------------------------------------------ the contract
@@ -215,6 +233,9 @@ class Sink:
 
     def frame(self, flight: "object") -> None:
         """After the frame's engine step and writes, before JSBSim's step."""
+
+    def late_events(self, flight: "object", events: list) -> None:
+        """Events known only at the end of the flight (a movement still in progress)."""
 
     def close(self) -> None:
         """At the end of the flight, or when it is interrupted."""

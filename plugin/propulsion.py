@@ -22,9 +22,11 @@ from __future__ import annotations
 
 import time
 from .atmosphere import engine_face
-from .engines import load_engine
-from .interfaces import (Ambient, Controls, EngineCommand, EngineInputs, EngineOutputs,
-                         FlightCondition, Loads, Supply, outputs)
+from .engines import load_engine, systems_folder
+from .installed import InstalledEngine, alert_changes, load_systems
+from .interfaces import (AircraftSide, Ambient, Controls, EngineCommand, EngineInputs,
+                         EngineOutputs, FlightCondition, Loads, Supply, outputs)
+from .systems import start_air
 
 MODELS = ("aerothermo", "tf")
 MODEL_CODES = {"aerothermo": 0, "tf": 1}    # propulsion/engine[i]/model (docs/ICD.md)
@@ -66,6 +68,13 @@ class Propulsion:
         self.active = [model if model != "auto" else "aerothermo"] * n
         self.model_codes = [MODEL_CODES[m] for m in self.active]
         self._faces()
+        data = {t: load_systems(systems_folder(t), self.models[(t, need[0])]) for t in names}
+        self.installed = [InstalledEngine(data[t]) for t in engine_types]
+        self.duct_data = data[engine_types[0]].start_air   # one pneumatic manifold
+        self.sys_states: list = [None] * n
+        self.systems: list = [None] * n             # InstalledOutputs per engine
+        self.duct_psig = 0.0
+        self.side = AircraftSide()
         self.feed_tanks = None if feed_tanks is None else list(feed_tanks)
         self.tanks = sorted(set(feed_tanks)) if feed_tanks is not None else []
         self._tank_slot = [self.tanks.index(j) for j in feed_tanks] if feed_tanks else []
@@ -128,9 +137,11 @@ class Propulsion:
 
     # ------------------------------------------------------------- start
     def start(self, amb: Ambient, controls: list[Controls], running: list[bool],
-              tank_lbm: list[float] | None = None) -> list[EngineOutputs]:
+              tank_lbm: list[float] | None = None,
+              side: AircraftSide | None = None) -> list[EngineOutputs]:
         """Every engine's initial state: balanced at its throttle where running, else at rest
-        with its fuel lever at cutoff (until the crew opens it)."""
+        with its fuel lever at cutoff (until the crew opens it); its systems settled on it."""
+        side = self.side = side or self.side
         for i in range(self.n):
             if not running[i] and not self.low_speed(i):
                 raise ValueError(f"engine {i}: set-running is 0, and {self.engine(i).p.name} has "
@@ -145,6 +156,10 @@ class Propulsion:
             self.states[i], d = m.initial_state(inp, running=running[i])
             self.outs[i] = outputs(d)
             self.forces_lbf[i] = self.outs[i].thrust_lbf
+            self.sys_states[i] = self.installed[i].initial_state(self.outs[i], inp, side,
+                                                                 running[i])
+            self.systems[i] = self.sys_states[i].out
+        self.duct_psig = self._duct(amb, side)
         return self.outs
 
     def calibrate(self, dt_s: float, steps: int = 240) -> None:
@@ -189,12 +204,28 @@ class Propulsion:
             return [True] * self.n
         return [tank_lbm[self._tank_slot[i]] > 0.0 for i in range(self.n)]
 
+    def _duct(self, amb: Ambient, side: AircraftSide) -> float:
+        """The pneumatic duct from the sources open and the engines' last outputs."""
+        n = self.n
+        bleed = side.engine_bleed if side.engine_bleed is not None else (True,) * n
+        outs = self.outs
+        return start_air.duct_pressure_psig(self.duct_data, start_air.DuctInputs(
+            amb.pamb_psia, side.apu_bleed, side.ground_air, side.at_rest and side.on_ground,
+            tuple(bleed), tuple(o.p3_psia for o in outs),
+            tuple(o.lit and o.phase == "run" for o in outs),
+            sum(s.valve.valve_open_norm for s in self.systems)))
+
     def step(self, t_s: float, dt_s: float, amb: Ambient, controls: list[Controls],
-             tank_lbm: list[float] | None = None) -> list[float] | None:
-        """One frame of every engine. tank_lbm: the contents of self.tanks (in that order) at
-        the frame's start; returns their contents after this frame's burn (None without fuel
-        accounting). Outputs in self.outs, forces in self.forces_lbf."""
+             tank_lbm: list[float] | None = None,
+             side: AircraftSide | None = None) -> list[float] | None:
+        """One frame of every engine and its systems. tank_lbm: the contents of self.tanks (in
+        that order) at the frame's start; returns their contents after this frame's burn (None
+        without fuel accounting); side: what the aircraft tells the systems (on the ground,
+        pneumatic sources; the last given when None). Outputs in self.outs, self.systems,
+        forces in self.forces_lbf."""
         self.t_s = t_s
+        side = self.side = side or self.side
+        duct = self.duct_psig = self._duct(amb, side)
         fcs = self._flight(amb)
         fuel = self._fuel_available(tank_lbm)
         left = list(tank_lbm) if tank_lbm is not None and self.feed_tanks is not None else None
@@ -204,12 +235,24 @@ class Propulsion:
                 self.events.append((t_s, f"engine {i}: feed tank {self.feed_tanks[i]} "
                                          + ("empty: no fuel reaches the engine" if not fuel[i]
                                             else "has fuel again")))
-            inp = self._inputs(i, m, fcs[i], controls[i], fuel[i])
-            self.inputs[i] = inp
-            self.states[i], d = m.step(self.states[i], inp, dt_s)
+            c = controls[i]
+            inp = self._inputs(i, m, fcs[i], c, fuel[i])
+            before = self.systems[i]
+            self.states[i], self.sys_states[i], o, sysout, self.inputs[i] = \
+                self.installed[i].step(m, self.states[i], self.sys_states[i], inp, c,
+                                       self.outs[i], side, duct, dt_s)
             if self.slow_hook is not None and self.active[i] == "aerothermo":
                 _busy(self.slow_hook(t_s))
-            o = self.outs[i] = outputs(d)
+            self.outs[i] = o
+            self.systems[i] = sysout
+            if sysout.alerts != before.alerts:
+                self._alert_events(t_s, i, before.alerts, sysout.alerts)
+            if sysout.autostart is not None and sysout.autostart.event:
+                self.events.append((t_s, f"engine {i}: autostart: {sysout.autostart.event}"))
+            if sysout.valve.duty_exceeded != before.valve.duty_exceeded:
+                self.events.append((t_s, f"engine {i}: starter " + (
+                    "past its duty-cycle limit: torque reduced until it cools"
+                    if sysout.valve.duty_exceeded else "cooled: duty cycle restored")))
             self.forces_lbf[i] = o.thrust_lbf
             want = o.fuel_flow_pph / S_PER_H * dt_s
             if left is not None:
@@ -220,6 +263,11 @@ class Propulsion:
                 got = want
             self.burned_lbm[i] += got
         return left
+
+    def _alert_events(self, t_s: float, i: int, before, after) -> None:
+        for name, on in alert_changes(before, after):
+            text = ALERT_TEXT.get(name, name.upper())
+            self.events.append((t_s, f"engine {i}: {text}" + ("" if on else " cleared")))
 
     def watch(self, t_s: float, engine_cost_s: float, dt_s: float) -> None:
         """After each frame: demote or promote one engine when the budget says so."""
@@ -283,6 +331,13 @@ def check_model_choice(model: str, budget_ms: float | None) -> None:
     if model != "auto" and budget_ms is not None:
         raise ValueError("--budget-ms goes with --model auto only")
 
+
+# the EICAS message of each alert (747-400 style; docs/ICD.md)
+ALERT_TEXT = {"eng_fail": "ENG FAIL", "oil_pressure_low": "OIL PRESSURE LOW",
+              "oil_temperature": "OIL TEMPERATURE", "oil_filter_bypass": "OIL FILTER BYPASS",
+              "reverser_unlocked": "REVERSER UNLOCKED", "reverser_deployed": "REVERSER DEPLOYED",
+              "starter_cutout": "STARTER CUTOUT", "egt_exceedance": "EGT EXCEEDANCE",
+              "autostart_fault": "AUTOSTART FAULT"}
 
 _SUPPLIED = Supply()
 _DRY = Supply(fuel=False)

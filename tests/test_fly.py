@@ -70,8 +70,8 @@ def test_icd_and_bridge_agree():
     rows = re.findall(r"^\| `([^`]+)` \| ([^|]+) \| ([^|]+) \| ([^|]+) \| ([^|]+) \|$", text, re.M)
     documented = {r[0]: tuple(c.strip() for c in r[1:]) for r in rows}
     tables = bridge.ENGINE_COMMANDS + bridge.ENGINE_OUTPUTS + (bridge.FORCE,) + bridge.SIMULATION \
-        + bridge.AUTOPILOT \
-        + bridge.FLIGHT_INPUTS + (bridge.TANK,)
+        + bridge.AUTOPILOT + bridge.SYSTEM_OUTPUTS + bridge.PNEUMATIC_INPUTS \
+        + (bridge.DUCT, bridge.GROUND) + bridge.FLIGHT_INPUTS + (bridge.TANK,)
     assert documented == {t[0]: tuple(t[1:]) for t in tables}
     from plugin.interfaces import outputs
     from plugin.engines import load_engine
@@ -85,11 +85,11 @@ def test_a_property_outside_the_icd_is_refused(tmp_path):
     script.write_text('<runscript name="x"><use aircraft="B747P" initialize="reset00"/>'
                       '<run start="0" end="1" dt="0.0083333333333">'
                       '<event name="e"><condition>propulsion/engine[0]/n1 ge 50</condition>'
-                      '<set name="propulsion/engine[1]/oil-pressure-psi" value="3"/></event>'
+                      '<set name="propulsion/engine[1]/oil-chip-detector" value="3"/></event>'
                       '</run></runscript>')
     proc = cli("fly", "--no-rerun", str(script), check=False)
     assert proc.returncode == 2, proc.stderr
-    assert "propulsion/engine[1]/oil-pressure-psi is not in the interface" in proc.stderr
+    assert "propulsion/engine[1]/oil-chip-detector is not in the interface" in proc.stderr
 
 
 def test_accel_decel_scenario_prints_part60_times():

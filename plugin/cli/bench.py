@@ -193,6 +193,56 @@ def plugin_frame(steps: int, repeats: int, record: bool = False,
     return out, layers
 
 
+class _Held:
+    """A stand-in engine for timing the systems alone: its step returns one precomputed
+    detail record (the cf6-class at take-off), so what is timed around it is the systems'
+    and the installed engine's own work."""
+
+    def __init__(self, model, d) -> None:
+        self.m, self.d = model, d
+
+    def lever_from_throttle(self, t):
+        return self.m.lever_from_throttle(t)
+
+    def step(self, state, inp, dt):
+        return state, self.d
+
+
+def systems_cost(steps: int, repeats: int) -> dict:
+    """µs per frame of the systems and indications of four cf6-class engines (the installed
+    engine's work less the model step), each repeat's; and of the held model's own call."""
+    from ..atmosphere import engine_face
+    from ..engines import load_engine, systems_folder
+    from ..installed import InstalledEngine, load_systems
+    from ..interfaces import AircraftSide, Controls, engine_inputs, outputs
+    m = load_engine("cf6-class")
+    p2, t2 = engine_face(14.696, 518.67, 0.0, m.p.inlet_recovery)
+    inp = engine_inputs(1.0, p2, t2, 14.696)
+    s, d = m.initial_state(inp)
+    o = outputs(d)
+    held = _Held(m, d)
+    eng = InstalledEngine(load_systems(systems_folder("cf6-class"), m))
+    side = AircraftSide(on_ground=True)
+    c = Controls(1.0)
+    states = [eng.initial_state(o, inp, side, True) for _ in range(4)]
+    dt = 1.0 / 120.0
+
+    def run(n):
+        for _ in range(n):
+            for k in range(4):
+                _, states[k], _, _, _ = eng.step(held, s, states[k], inp, c, o, side, 40.0, dt)
+
+    def bare(n):
+        for _ in range(n):
+            for _k in range(4):
+                held.step(s, inp, dt)
+                outputs(d)
+    us = _median_us(run, steps, repeats)
+    base = _median_us(bare, steps, repeats)
+    return {"four_engines_us": statistics.median(us), "model_call_us": statistics.median(base),
+            "systems_us": statistics.median(us) - statistics.median(base)}
+
+
 def main(args) -> int:
     repeats = max(3, args.repeats)
     stock = statistics.median(stock_b747_step(args.steps * 4, repeats))
@@ -216,7 +266,8 @@ def main(args) -> int:
               "frame_layers_us": {"aerothermo": layers_at, "tf": layers_tf},
               "frame_recording_us": frame_rec,
               "recording_overhead_pct": 100.0 * (frame_rec / frame - 1.0),
-              "engine_step_us": engines, "engine_details": infos}
+              "engine_step_us": engines, "engine_details": infos,
+              "systems_four_engines_us": systems_cost(args.steps, repeats)}
     if args.json:
         print(json.dumps(result))
     else:
@@ -243,6 +294,10 @@ def print_table(result: dict) -> None:
         print(f"    {model} frame per layer (medians, us): " + ", ".join(
             f"{k} {v:.1f}" for k, v in lay.items())
             + f"; sum of the plug-in's layer medians {lay['bridge'] + lay['engines'] + lay['rest']:.1f}")
+    sc = result["systems_four_engines_us"]
+    print(f"  systems and indications of four engines: {sc['systems_us']:8.1f} us "
+          f"{sc['systems_us'] / stock:6.1f} x   (installed step {sc['four_engines_us']:.1f} us "
+          f"less the model calls {sc['model_call_us']:.1f} us)")
     for k, v in result["engine_step_us"].items():
         print(f"  {k} engine step alone:{'':>{21 - len(k)}} {v:8.1f} us {v / stock:6.1f} x")
     steps = result["engine_step_us"]

@@ -9,9 +9,13 @@ import time
 from dataclasses import dataclass
 
 from ..atmosphere import flight_condition
-from ..engines import load_engine
+from ..bridge import SYSTEM_OUTPUTS, system_output_values
+from ..engines import load_engine, systems_folder
+from ..installed import InstalledEngine, load_systems
 from ..propulsion import check_model_choice
-from ..interfaces import EngineInputs, engine_inputs, outputs, with_command, with_lever
+from ..interfaces import (AircraftSide, Controls, EngineInputs, engine_inputs, outputs,
+                          with_command, with_lever)
+from ..systems import start_air
 from ..units import T_SL_DEGR, P_SL_PSIA, degR_to_degC
 from .common import UsageError, Warnings, fmt, guarded
 
@@ -19,8 +23,24 @@ from .common import UsageError, Warnings, fmt, guarded
 COMMON_COLUMNS = ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct", "thrust_lbf",
                   "fuel_flow_pph", "egt_degR", "tsfc_lbm_lbf_h", "p2_psia", "t2_degR",
                   "pamb_psia")
-KEYS = ("pla", "throttle", "bleed", "offtake", "cutoff", "starter", "ignition", "start_air_psia")
-SWITCHES = ("cutoff", "starter", "ignition")
+KEYS = ("pla", "throttle", "bleed", "offtake", "cutoff", "starter", "ignition", "start_air_psia",
+        "reverser", "autostart", "apu_bleed", "ground_air")
+SWITCHES = ("cutoff", "starter", "ignition", "autostart", "apu_bleed", "ground_air")
+SIDE_KEYS = ("reverser", "autostart", "apu_bleed", "ground_air")   # the installation's controls
+# the systems' columns: the ICD's names (plugin/bridge.py SYSTEM_OUTPUTS), '-' written '_',
+# indicated values as ind_<name>, alerts as alert_<name>; then the duct
+_RENAMES = {"reverser_position_norm": "reverser_pos", "ind_vibration_n1": "vib_n1",
+            "ind_vibration_n2": "vib_n2"}
+
+
+def _column(prop: str) -> str:
+    tail = prop.split("]/", 1)[1].replace("-", "_")
+    name = tail.replace("indicated/", "ind_").replace("alert/", "alert_")
+    return _RENAMES.get(name, name)
+
+
+SYSTEM_COLUMNS = tuple(_column(t[0]) for t in SYSTEM_OUTPUTS) + (
+    "duct_pressure_psig", "starter_temp_degC", "starter_duty_exceeded")
 MIN_TSFC_THRUST_LBF = 1.0      # below this net thrust TSFC means nothing: nan in the CSV, "-" said
 
 
@@ -46,6 +66,9 @@ def add_parser(sub) -> None:
                          "time0: the seed's own one-pass TIME0 balance (GEXX, sea level); "
                          "off: engine at rest at the engine-face temperature, fuel lever at "
                          "cutoff (keys starter, ignition, cutoff=0, start_air_psia start it)")
+    ap.add_argument("--on-ground", type=int, choices=(0, 1), dest="on_ground",
+                    help="1: on the ground (the reverser may deploy, a ground cart connects at "
+                         "rest); default 1 at Mach 0, else 0")
     ap.add_argument("--dt", type=float, help="engine step in s (default: the engine's native step)")
     ap.add_argument("--until", type=float, default=0.0, help="end time in s (default 0)")
     ap.add_argument("--at", nargs="+", action="append", default=[], metavar="T KEY=VALUE",
@@ -131,16 +154,68 @@ def apply(model, inp: EngineInputs, ev: Event, warn) -> EngineInputs:
 
 
 def columns(model) -> tuple[str, ...]:
-    return COMMON_COLUMNS + tuple(model.extra_columns)
+    return COMMON_COLUMNS + tuple(model.extra_columns) + SYSTEM_COLUMNS
 
 
-def row(model, t: float, inp: EngineInputs, o) -> list:
-    """One CSV row: the common outputs, then the model's own detail columns."""
+def row(model, t: float, inp: EngineInputs, o, sysout, duct_psig: float) -> list:
+    """One CSV row: the common outputs, the model's own detail columns, then the systems'."""
     lever = inp.command.lever
     fc = inp.flight
     return [t, lever, model.throttle_from_lever(lever), o.phase, o.n1_pct, o.n2_pct,
             o.thrust_lbf, o.fuel_flow_pph, o.egt_degR, tsfc(o), fc.p2_psia, fc.t2_degR,
-            fc.pamb_psia] + [getattr(o.detail, c) for c in model.extra_columns]
+            fc.pamb_psia] + [getattr(o.detail, c) for c in model.extra_columns] \
+        + list(system_output_values(sysout)) + [
+            duct_psig, degR_to_degC(sysout.valve.starter_temp_degR),
+            1.0 if sysout.valve.duty_exceeded else 0.0]
+
+
+class Installation:
+    """The one engine's systems, its installation's controls (reverser, autostart, pneumatic
+    sources) and the aircraft's side (on the ground or not) for the engine command line."""
+
+    def __init__(self, engine: str, model, on_ground: bool) -> None:
+        self.eng = InstalledEngine(load_systems(systems_folder(engine), model))
+        self.vals = {"reverser": 0.0, "autostart": 0.0, "apu_bleed": 1.0, "ground_air": 0.0}
+        self.on_ground = on_ground
+        self.state = None
+        self.last = None
+        self.duct_psig = 0.0
+
+    def apply(self, ev: Event) -> None:
+        self.vals[ev.key] = ev.value
+
+    def side(self, inp: EngineInputs) -> AircraftSide:
+        v = self.vals
+        at_rest = self.on_ground and inp.flight.v0_ft_s < 3.4
+        return AircraftSide(self.on_ground, at_rest, v["apu_bleed"] != 0.0,
+                            v["ground_air"] != 0.0, (False,))
+
+    def controls(self, model, inp: EngineInputs) -> Controls:
+        c = inp.command
+        return Controls(model.throttle_from_lever(c.lever), c.cutoff, c.starter, c.ignition,
+                        self.vals["reverser"], self.vals["autostart"] != 0.0)
+
+    def start(self, o, inp: EngineInputs, running: bool) -> None:
+        self.state = self.eng.initial_state(o, inp, self.side(inp), running)
+        self.last = o
+        self.duct_psig = self._duct(inp)
+
+    def _duct(self, inp: EngineInputs) -> float:
+        side = self.side(inp)
+        data = self.eng.s.start_air
+        return start_air.duct_pressure_psig(data, start_air.DuctInputs(
+            inp.flight.pamb_psia, side.apu_bleed, side.ground_air, side.at_rest, (False,),
+            (self.last.p3_psia,), (False,), self.state.out.valve.valve_open_norm))
+
+    def step(self, model, mstate, inp: EngineInputs, dt: float):
+        self.duct_psig = duct = self._duct(inp)
+        if inp.supply.start_air_psia is not None:
+            self.duct_psig = inp.supply.start_air_psia - inp.flight.pamb_psia
+        mstate, self.state, o, sysout, used = self.eng.step(
+            model, mstate, self.state, inp, self.controls(model, inp), self.last,
+            self.side(inp), duct, dt)
+        self.last = o
+        return mstate, o, sysout, used
 
 
 def tsfc(o) -> float:
@@ -173,6 +248,9 @@ def run(args) -> int:
                              "offtake input (its accessory load is fixed)")
         if ev.key in SWITCHES and ev.value not in (0.0, 1.0):
             raise UsageError(f"--at {ev.time_s:g} {ev.key}={ev.value:g}: a switch is 0 or 1")
+        if ev.key == "reverser" and not 0.0 <= ev.value <= 1.0:
+            raise UsageError(f"--at {ev.time_s:g} reverser={ev.value:g}: the reverser command "
+                             "is 0 (stowed) to 1 (maximum reverse)")
         if ev.key == "start_air_psia" and not 0.0 <= ev.value <= 200.0:
             raise UsageError(f"--at {ev.time_s:g} start_air_psia={ev.value:g}: the start-air "
                              "duct pressure must be between 0 and 200 psia")
@@ -196,10 +274,16 @@ def run(args) -> int:
     # an event), a running one at its default lever
     lever0 = model.lever_range[0] if args.init == "off" else model.lever_default
     inp = with_command(base, lever=lever0, cutoff=args.init == "off")
+    on_ground = (inp.flight.mach == 0.0) if args.on_ground is None else bool(args.on_ground)
+    inst = Installation(args.engine, model, on_ground)
     # events at or before the first step's start set the initial condition
     pending = list(events)
     while pending and pending[0].time_s - dt / 2 <= 0.0:
-        inp = apply(model, inp, pending.pop(0), warn)
+        ev = pending.pop(0)
+        if ev.key in SIDE_KEYS:
+            inst.apply(ev)
+        else:
+            inp = apply(model, inp, ev, warn)
     inp = clamp(model, inp, warn)
     try:
         if args.init == "time0":
@@ -213,6 +297,7 @@ def run(args) -> int:
         else:
             state, d = model.initial_state(inp, running=args.init != "off")
         out = outputs(d)
+        inst.start(out, inp, running=args.init != "off")
     except (RuntimeError, ValueError, ZeroDivisionError, OverflowError) as exc:
         raise UsageError(f"no steady state at this condition: {exc}") from None
 
@@ -233,7 +318,8 @@ def run(args) -> int:
             raise UsageError(f"--csv {args.csv}: cannot write: {exc.strerror}") from None
         writer = csv.writer(sink, lineterminator="\n")
         writer.writerow(columns(model))
-        writer.writerow([fmt(v) for v in row(model, 0.0, inp, out)])
+        writer.writerow([fmt(v) for v in row(model, 0.0, inp, out, inst.state.out,
+                                             inst.duct_psig)])
     report = sys.stderr if args.csv == "-" else sys.stdout
     first = out
     peak_n = out.n1_pct
@@ -243,15 +329,19 @@ def run(args) -> int:
         t_start = (k - 1) * dt
         changed = False
         while pending and pending[0].time_s - dt / 2 <= t_start + 1e-12:
-            inp = apply(model, inp, pending.pop(0), warn)
-            changed = True
+            ev = pending.pop(0)
+            if ev.key in SIDE_KEYS:
+                inst.apply(ev)
+            else:
+                inp = apply(model, inp, ev, warn)
+                changed = True
         if changed:
             inp = clamp(model, inp, warn)
-        state, d = model.step(state, inp, dt)
-        out = outputs(d)
+        state, out, sysout, used = inst.step(model, state, inp, dt)
         peak_n = max(peak_n, out.n1_pct)
         if writer is not None and k % args.every == 0:
-            writer.writerow([fmt(v) for v in row(model, k * dt, inp, out)])
+            writer.writerow([fmt(v) for v in row(model, k * dt, used, out, sysout,
+                                                 inst.duct_psig)])
         if progress_every and k % progress_every == 0:
             print(f"  {100 * k // n_steps:3d} %  t = {k * dt:.1f} s", file=sys.stderr)
     wall = time.perf_counter() - wall0

@@ -11,7 +11,8 @@ import time
 from pathlib import Path
 
 from ..app import Flight, FlightOptions, FrameCost
-from ..bridge import AIRCRAFT_OUTPUTS, ENGINE_OUTPUTS, engine_output_values
+from ..bridge import (AIRCRAFT_OUTPUTS, DUCT, ENGINE_OUTPUTS, SYSTEM_OUTPUTS,
+                      engine_output_values, system_output_values)
 from ..interfaces import Sink
 from ..metrics import SlamLog
 from ..paths import logs_dir
@@ -59,16 +60,18 @@ class CsvSink(Sink):
         self.every = every
         self.writer = csv.writer(stream, lineterminator="\n")
         self.writer.writerow(["time_s"] + [p.format(i=i) for i in range(n_engines)
-                                           for p, *_ in ENGINE_OUTPUTS]
-                             + list(AIRCRAFT_OUTPUTS) + ["fuel_total_lbs"])
+                                           for p, *_ in ENGINE_OUTPUTS + SYSTEM_OUTPUTS]
+                             + list(AIRCRAFT_OUTPUTS) + ["fuel_total_lbs", DUCT[0]])
 
     def frame(self, flight) -> None:
         if flight.frames % self.every:
             return
         row = [flight.t_s]
-        for o, m in zip(flight.prop.outs, flight.prop.codes()):
+        prop = flight.prop
+        for o, m, s in zip(prop.outs, prop.codes(), prop.systems):
             row += engine_output_values(o, m)
-        self.writer.writerow([fmt(v) for v in row + list(flight.aircraft())])
+            row += system_output_values(s)
+        self.writer.writerow([fmt(v) for v in row + list(flight.aircraft()) + [prop.duct_psig]])
 
     def close(self) -> None:
         if self.stream is sys.stdout:
@@ -230,7 +233,13 @@ def summary(flight, slams: SlamLog, interrupted: bool) -> list[str]:
     lines.append(f"  aircraft: altitude {h:.0f} ft, {vc:.0f} kt CAS, heading {psi:.0f} deg, "
                  f"fuel {fuel:.0f} lb")
     for i, o in enumerate(flight.prop.outs):
+        s = flight.prop.systems[i]
+        alerts = [n.replace("_", " ").upper() for n, on in zip(s.alerts._fields, s.alerts) if on]
         lines.append(f"  engine {i}: {o.phase} N1 {o.n1_pct:.1f} % N2 {o.n2_pct:.1f} % EGT "
                      f"{degR_to_degC(o.egt_degR):.0f} C, thrust {o.thrust_lbf:.0f} lbf, fuel used "
-                     f"{flight.prop.burned_lbm[i]:.0f} lb")
+                     f"{flight.prop.burned_lbm[i]:.0f} lb; oil {s.oil.pressure_psid:.0f} psi "
+                     f"{degR_to_degC(s.oil.temperature_degR):.0f} C {s.oil.quantity_qt:.1f} qt"
+                     + (f"; reverser {s.reverser.position_norm:.2f}" if s.reverser is not None
+                        and s.reverser.position_norm > 0.0 else "")
+                     + (f"; alerts: {', '.join(alerts)}" if alerts else ""))
     return lines + slams.report()

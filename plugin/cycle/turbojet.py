@@ -180,6 +180,14 @@ class GexxOutputs(NamedTuple):
     def fuel_flow_pph(self) -> float:
         return self.wf_pph
 
+    @property
+    def thrust_core_lbf(self) -> float:
+        """A turbojet has one stream: all of its net thrust is the core's."""
+        return self.thrust_lbf
+
+    thrust_bypass_lbf = 0.0      # no fan stream (a thrust reverser has nothing to turn)
+    w_bypass_lbm_s = 0.0
+
 
 class GexxEngine:
     """GEXX engine model: immutable parameters, explicit state."""

@@ -1,0 +1,217 @@
+"""One installed engine: its model and the systems around it, stepped in the frame's order
+(DESIGN.md, The frame):
+
+    autostart (the crew's controls -> the EEC's) -> start valve and starter (the duct's air) ->
+    reverser sleeve (interlocks, the EEC's reverse limit, the fan's exit area) -> engine step ->
+    reverser on the thrust -> oil -> indications and alerts
+
+The model is whichever the propulsion runs the engine on (aerothermo or TF): the systems keep
+their own state across a model switch. Everything here is pure: `initial_state` and `step` take
+and return explicit states.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+from .interfaces import (AircraftSide, Controls, EngineInputs, EngineOutputs, NEW, Supply,
+                         outputs)
+from .systems import autostart as ast
+from .systems import indications as ind
+from .systems import oil as oilm
+from .systems import reverser as rev
+from .systems import start_air as sa
+
+THROTTLE_IDLE_NORM = 0.02     # the forward lever counts as at idle below this (reverser interlock)
+STARTING_PHASES = ("crank", "lightoff", "start")
+
+
+class InstalledOutputs(NamedTuple):
+    """What the systems around one engine give in a frame (the engine's own common outputs stay
+    in Propulsion.outs; their thrust_lbf already includes the reverser's effect)."""
+    oil: object                   # systems.oil.OilOutputs
+    reverser: object              # systems.reverser.ReverserOutputs, or None (none fitted)
+    valve: object                 # systems.start_air.ValveOutputs
+    autostart: object             # systems.autostart.AutostartOutputs, or None (none fitted)
+    indicated: object             # systems.indications.Indicated
+    alerts: object                # systems.indications.Alerts
+
+
+class SystemsState(NamedTuple):
+    oil: object
+    reverser: object              # None: no reverser
+    valve: object
+    autostart: object             # None: no autostart
+    indications: object
+    starter_cmd: bool             # the effective starter switch of the last frame
+    out: InstalledOutputs         # the last frame's outputs (the next frame reads them)
+
+
+@dataclass(frozen=True)
+class Systems:
+    """The systems data of one engine type (engines/<type>/*.toml)."""
+    oil: object
+    reverser: object | None
+    start_air: object
+    autostart: object | None
+    indications: object
+    rated_thrust_lbf: float       # sea-level static take-off thrust (the bearing load's scale)
+    cutout_pct: float             # the starter's cut-out N2 (the engine's low-speed data)
+    start_egt_limit_degR: float
+
+
+def load_systems(folder: Path, model) -> Systems:
+    """The systems of the engine in `folder` around `model` (its aerothermo model)."""
+    data = getattr(model, "data", None)            # low-speed data: starter and start limits
+    cutout = data.starter.cutout_pct if data is not None else 0.0
+    egt_lim = data.start_egt_limit_degR if data is not None else float("inf")
+    return Systems(oilm.load_oil(folder), rev.load_reverser(folder),
+                   sa.load_start_air(folder),
+                   ast.load_autostart(folder) if data is not None else None,
+                   ind.load_indications(folder), _rated_thrust(model), cutout, egt_lim)
+
+
+def _rated_thrust(model) -> float:
+    """The model's take-off thrust at sea level static, standard day (throttle 1)."""
+    from .atmosphere import engine_face
+    from .interfaces import engine_inputs
+    p2, t2 = engine_face(14.696, 518.67, 0.0, model.p.inlet_recovery)
+    _, d = model.initial_state(engine_inputs(model.lever_from_throttle(1.0), p2, t2, 14.696))
+    return max(d.thrust_lbf, 1.0)
+
+
+class InstalledEngine:
+    """The systems of one engine position around the model it runs on."""
+
+    def __init__(self, systems: Systems) -> None:
+        self.s = systems
+        # the reverser at rest: stowed, locked, no unlock in progress (its step is skipped)
+        self._r_rest = rev.initial_state(systems.reverser) if systems.reverser else None
+
+    # ------------------------------------------------------------- inputs of each system
+    def _oil_inputs(self, o: EngineOutputs, inp: EngineInputs) -> oilm.OilInputs:
+        t2 = inp.flight.t2_degR
+        return oilm.OilInputs(o.n1_pct, o.n2_pct, o.fuel_flow_pph, t2, t2,
+                              max(o.thrust_lbf, 0.0) / self.s.rated_thrust_lbf, o.lit)
+
+    def _ind_inputs(self, o: EngineOutputs, oil, r, valve_open: bool, in_flight: bool,
+                    fuel_on: bool, fault: bool) -> ind.IndicationInputs:
+        return ind.IndicationInputs(
+            o.n1_pct, o.n2_pct, o.egt_degR, o.fuel_flow_pph, o.p3_psia, oil.pressure_psid,
+            oil.temperature_degR, oil.quantity_qt, oil.filter_bypass,
+            True if r is None else r.locked, False if r is None else r.deployed, valve_open,
+            in_flight, fuel_on, o.phase in STARTING_PHASES, fault)
+
+    # ------------------------------------------------------------- start
+    def initial_state(self, o: EngineOutputs, inp: EngineInputs, side: AircraftSide,
+                      running: bool) -> SystemsState:
+        """The systems settled on the engine's initial state: warm and pressurised where it
+        runs, soaked and still where it is at rest."""
+        s = self.s
+        oil_s = oilm.initial_state(s.oil, self._oil_inputs(o, inp), running=running)
+        _, oil_o = oilm.step(s.oil, oil_s, self._oil_inputs(o, inp), 0.0)
+        r_s = rev.initial_state(s.reverser) if s.reverser is not None else None
+        r_o = None
+        if r_s is not None:
+            _, r_o = rev.step(s.reverser, r_s, rev.ReverserInputs(
+                0.0, side.on_ground, True, 0.0, inp.flight.v0_ft_s), 0.0)
+        v_s = sa.initial_valve(s.start_air, running=running, t_degR=inp.flight.t2_degR)
+        pamb = inp.flight.pamb_psia
+        _, v_o = sa.step_valve(s.start_air, v_s, sa.ValveInputs(
+            False, 0.0, pamb, o.n2_pct, inp.flight.t2_degR), 0.0)
+        a_s = ast.initial_state(s.autostart) if s.autostart is not None else None
+        a_o = None
+        if a_s is not None:
+            c = inp.command
+            _, a_o = ast.step(s.autostart, a_s, self._auto_inputs(
+                Controls(0.0, c.cutoff, c.starter, c.ignition), o), 0.0)
+        fault = a_o.fault if a_o is not None else False
+        ii = self._ind_inputs(o, oil_o, r_o, False, not side.on_ground, inp.fuel_on, fault)
+        i_s = ind.initial_state(s.indications, ii)
+        _, indicated, alerts = ind.step(s.indications, i_s, ii, 0.0)
+        out = InstalledOutputs(oil_o, r_o, v_o, a_o, indicated, alerts)
+        return SystemsState(oil_s, r_s, v_s, a_s, i_s, False, out)
+
+    def _auto_inputs(self, c: Controls, o: EngineOutputs) -> ast.AutostartInputs:
+        return ast.AutostartInputs(c.autostart, c.starter, c.cutoff, c.ignition, o.n2_pct,
+                                   o.egt_degR, o.lit, o.phase == "run", self.s.cutout_pct,
+                                   self.s.start_egt_limit_degR)
+
+    # ------------------------------------------------------------- the frame
+    def step(self, model, mstate, sstate: SystemsState, inp: EngineInputs, c: Controls,
+             last: EngineOutputs, side: AircraftSide, duct_psig: float, dt_s: float):
+        """One frame of the engine and its systems. inp: the engine's inputs from the crew's
+        controls (lever from the throttle, the fuel the tank gives); c: the crew's controls;
+        last: the engine's outputs of the last frame; duct_psig: the pneumatic duct. Returns
+        (model state, systems state, common outputs, InstalledOutputs, the inputs the model
+        was stepped with)."""
+        s = self.s
+        fl = inp.flight
+        pamb = fl.pamb_psia
+        cmd = inp.command
+        # autostart: the EEC's controls in place of the crew's while it runs a start
+        a_s, a_o = sstate.autostart, None
+        if a_s is not None and (c.autostart or sstate.out.autostart.state != "off"):
+            a_s, a_o = ast.step(s.autostart, a_s, self._auto_inputs(c, last), dt_s)
+            cmd = cmd._replace(starter=a_o.starter, ignition=a_o.ignition, cutoff=a_o.cutoff)
+        elif a_s is not None:
+            a_o = sstate.out.autostart
+        # start valve: opens with the starter switch, closes when the engine's N2 card cuts
+        # the starter out (the engine reports the starter no longer engaged)
+        starter = cmd.starter
+        cmd_open = starter and (last.starter_engaged or not sstate.starter_cmd)
+        if inp.supply.start_air_psia is not None:      # a duct pressure given (engine CLI)
+            duct_psig = inp.supply.start_air_psia - pamb
+        v_s, v_o = sa.step_valve(s.start_air, sstate.valve, sa.ValveInputs(
+            cmd_open, duct_psig, pamb, last.n2_pct, fl.t2_degR), dt_s)
+        # reverser: interlocks, the EEC's reverse schedule, the fan's exit area
+        r_s, r_o = sstate.reverser, None
+        health = inp.health
+        if r_s is not None:
+            r_o0 = sstate.out.reverser
+            if c.reverser_cmd_norm > 0.0 or not r_o0.locked or r_s != self._r_rest:
+                r_s, r_o = rev.step(s.reverser, r_s, rev.ReverserInputs(
+                    c.reverser_cmd_norm, side.on_ground, c.throttle_norm <= THROTTLE_IDLE_NORM,
+                    max(last.p3_psia - pamb, 0.0), fl.v0_ft_s), dt_s)
+            else:
+                r_o = r_o0                               # stowed, locked, not commanded
+            rp = s.reverser
+            if r_o.reverse_mode:
+                cmd = cmd._replace(lever=rp.reverse_idle_lever + r_o.reverse_power_norm
+                                   * (rp.max_reverse_lever - rp.reverse_idle_lever))
+            elif r_o.forward_idle_hold:
+                cmd = cmd._replace(lever=model.lever_from_throttle(0.0))
+            if r_o.bypass_area_factor != 1.0:
+                health = health._replace(
+                    bypass_nozzle_area=health.bypass_nozzle_area * r_o.bypass_area_factor)
+        supply = Supply(inp.supply.fuel, v_o.supply_psia)
+        einp = EngineInputs(fl, cmd, inp.loads, supply, health, inp.sensed)
+        mstate, d = model.step(mstate, einp, dt_s)
+        o = outputs(d)
+        if r_o is not None and not r_o.locked:
+            o = o._replace(thrust_lbf=rev.net_thrust_lbf(
+                s.reverser, r_o, o.thrust_core_lbf, o.thrust_bypass_lbf, o.w_bypass_lbm_s,
+                fl.v0_ft_s))
+        oil_s, oil_o = oilm.step(s.oil, sstate.oil, self._oil_inputs(o, einp), dt_s)
+        fault = a_o.fault if a_o is not None else False
+        i_s, indicated, alerts = ind.step(s.indications, sstate.indications, self._ind_inputs(
+            o, oil_o, r_o, v_o.valve_open_norm > 0.5, not side.on_ground, einp.fuel_on, fault),
+            dt_s)
+        out = InstalledOutputs(oil_o, r_o, v_o, a_o, indicated, alerts)
+        return mstate, SystemsState(oil_s, r_s, v_s, a_s, i_s, starter, out), o, out, einp
+
+
+ALERT_NAMES = ind.Alerts._fields
+
+
+def alert_changes(before, after) -> list[tuple[str, bool]]:
+    """(name, now on) of each alert that changed between two Alerts records."""
+    if before == after:
+        return []
+    return [(n, a) for n, b, a in zip(ALERT_NAMES, before, after) if a != b]
+
+
+__all__ = ["InstalledEngine", "InstalledOutputs", "Systems", "SystemsState", "load_systems",
+           "alert_changes", "ALERT_NAMES", "NEW"]
