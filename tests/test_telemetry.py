@@ -46,7 +46,7 @@ def test_every_engine_series_equals_the_csv(roll):
     csv_at = {round(float(r["time_s"]), 6): r for r in rows}
     names = {"n1": "n1", "n2": "n2", "thrust_lbf": "thrust-lbs", "fuel_flow_pph": "fuel-flow-pph",
              "egt_degC": "egt-degC", "phase": "phase", "model": "model"}
-    assert set(names) == set(ENGINE_SERIES)
+    assert set(names) <= set(ENGINE_SERIES)      # the systems' series: test_telemetry_layout
     for i in range(4):
         df = read_back(rrd, f"/engines/{i}/**")
         times = seconds(df["sim_time"])
@@ -68,7 +68,8 @@ def test_every_engine_series_equals_the_csv(roll):
 def test_aircraft_and_frame_series_and_events(roll):
     rrd, _, _ = roll
     df = read_back(rrd, "/aircraft/**")
-    for key in ("altitude_ft", "cas_kt", "heading_deg", "yaw_rate_dps", "fuel_lbs"):
+    for key in ("altitude_ft", "cas_kt", "heading_deg", "yaw_rate_dps", "fuel_lbs",
+                "duct_pressure_psig"):
         assert f"/aircraft/{key}:Scalars:scalars" in df.columns
     assert "/frame/cost_us:Scalars:scalars" in read_back(rrd, "/frame/**").columns
     ev = read_back(rrd, "/events")
@@ -83,8 +84,9 @@ def test_blueprint_is_stored(roll):
     out = subprocess.run([str(ROOT / ".venv" / "bin" / "rerun"), "rrd", "print", "-v", str(rrd)],
                          capture_output=True, text=True, timeout=60).stdout
     assert "Blueprint" in out
-    # six engine-parameter views, the aircraft, events and frame-cost views
-    assert out.count("@ViewBlueprint:class_identifier") == 9
+    # EICAS: 8 parameter rows x 4 engines; systems: 3 rows x 4 and the regime lanes; the alert
+    # lanes of 4 engines and the events; the aircraft: 6 views, the frame cost and the events
+    assert out.count("@ViewBlueprint:class_identifier") == 8 * 4 + 3 * 4 + 1 + 4 + 1 + 6 + 1 + 1
 
 
 def test_unwritable_recording_path_warns_and_flies(tmp_path):
