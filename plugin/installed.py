@@ -47,6 +47,7 @@ class SystemsState(NamedTuple):
     indications: object
     starter_cmd: bool             # the effective starter switch of the last frame
     out: InstalledOutputs         # the last frame's outputs (the next frame reads them)
+    since_sample_s: float = 0.0   # time since the oil and the indications were last sampled
 
 
 @dataclass(frozen=True)
@@ -87,6 +88,7 @@ class InstalledEngine:
 
     def __init__(self, systems: Systems) -> None:
         self.s = systems
+        self._period_s = systems.indications.sensors.update_period_s - 1e-9
         # the reverser at rest: stowed, locked, no unlock in progress (its step is skipped)
         self._r_rest = rev.initial_state(systems.reverser) if systems.reverser else None
 
@@ -194,13 +196,23 @@ class InstalledEngine:
             o = o._replace(thrust_lbf=rev.net_thrust_lbf(
                 s.reverser, r_o, o.thrust_core_lbf, o.thrust_bypass_lbf, o.w_bypass_lbm_s,
                 fl.v0_ft_s))
-        oil_s, oil_o = oilm.step(s.oil, sstate.oil, self._oil_inputs(o, einp), dt_s)
-        fault = a_o.fault if a_o is not None else False
-        i_s, indicated, alerts = ind.step(s.indications, sstate.indications, self._ind_inputs(
-            o, oil_o, r_o, v_o.valve_open_norm > 0.5, not side.on_ground, einp.fuel_on, fault),
-            dt_s)
+        since = sstate.since_sample_s + dt_s
+        if since >= self._period_s:             # the oil and the sensors sampled (data bus)
+            oil_s, oil_o = oilm.step(s.oil, sstate.oil, self._oil_inputs(o, einp), since)
+            fault = a_o.fault if a_o is not None else False
+            i_s, indicated, alerts = ind.step(s.indications, sstate.indications,
+                                              self._ind_inputs(o, oil_o, r_o,
+                                                               v_o.valve_open_norm > 0.5,
+                                                               not side.on_ground, einp.fuel_on,
+                                                               fault), since)
+            since = 0.0
+        else:
+            last_out = sstate.out
+            oil_s, oil_o, i_s = sstate.oil, last_out.oil, sstate.indications
+            indicated, alerts = last_out.indicated, last_out.alerts
         out = InstalledOutputs(oil_o, r_o, v_o, a_o, indicated, alerts)
-        return mstate, SystemsState(oil_s, r_s, v_s, a_s, i_s, starter, out), o, out, einp
+        return mstate, SystemsState(oil_s, r_s, v_s, a_s, i_s, starter, out, since), o, out, \
+            einp
 
 
 ALERT_NAMES = ind.Alerts._fields

@@ -82,6 +82,9 @@ class SensorLags:
     oil_pressure_tau_s: float = num(1e-3, 5.0)      # transducer with its damping orifice
     oil_temperature_tau_s: float = num(1e-3, 60.0)  # probe's thermal mass in the oil stream
     oil_quantity_tau_s: float = num(1e-3, 120.0)    # tank float damped against sloshing
+    # the sensors, the oil system they read and the alerts are sampled at this period (the
+    # engine data bus to the EICAS); 0: every frame (plugin/installed.py)
+    update_period_s: float = num(0.0, 0.25)
 
 
 @dataclass(frozen=True, slots=True)
