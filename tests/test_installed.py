@@ -1,0 +1,103 @@
+"""The installed engine (plugin/installed.py) through the engine command line: the model inside
+its systems, as a user runs it. The sensor layer never touches the truth; the indications lag
+it as the sensors do; the reverser obeys its interlocks; no start air, no rotation."""
+
+from __future__ import annotations
+
+import pytest
+
+from conftest import cli, csv_rows
+
+
+def run(tmp_path, *args) -> list[dict]:
+    out = tmp_path / f"e{len(list(tmp_path.iterdir()))}.csv"
+    cli("engine", "cf6-class", *args, "--csv", str(out))
+    return csv_rows(out.read_text())
+
+
+def col(rows, k):
+    return [float(r[k]) for r in rows]
+
+
+def lag_s(rows, true_k, ind_k, t0):
+    """A first-order sensor's time constant: the area between truth and indication after a
+    transient, over the truth's change."""
+    sel = [r for r in rows if float(r["time_s"]) >= t0]
+    t = col(sel, "time_s")
+    a, b = col(sel, true_k), col(sel, ind_k)
+    area = sum((a[k] - b[k]) * (t[k] - t[k - 1]) for k in range(1, len(t)))
+    return area / (a[-1] - a[0])
+
+
+@pytest.fixture(scope="module")
+def slam(tmp_path_factory):
+    return run(tmp_path_factory.mktemp("slam"), "--at", "0", "throttle=0", "--at", "2",
+               "throttle=1", "--until", "25", "--every", "2")
+
+
+def test_the_sensor_layer_leaves_the_truth_alone(slam):
+    """The same slam on the bare model (no systems) gives the same true values."""
+    from plugin.atmosphere import engine_face
+    from plugin.engines import load_engine
+    from plugin.interfaces import engine_inputs, with_lever
+    m = load_engine("cf6-class")
+    p2, t2 = engine_face(14.696, 518.67, 0.0, m.p.inlet_recovery)
+    inp = engine_inputs(0.0, p2, t2, 14.696)
+    s, d = m.initial_state(inp)
+    dt = m.p.native_dt_s
+    by_t = {round(float(r["time_s"]), 6): r for r in slam}
+    checked = 0
+    for k in range(1, int(round(25 / dt)) + 1):
+        s, d = m.step(s, inp if (k - 1) * dt < 2.0 - dt / 2 else with_lever(inp, 1.0), dt)
+        r = by_t.get(round(k * dt, 6))
+        if r is not None:
+            assert float(r["n1_pct"]) == pytest.approx(d.n1_pct, rel=1e-8)   # the CSV keeps 9 digits
+            assert float(r["egt_degR"]) == pytest.approx(d.egt_degR, rel=1e-8)   # the CSV keeps 9 digits
+            assert float(r["thrust_lbf"]) == pytest.approx(d.thrust_lbf, rel=1e-8)   # the CSV keeps 9 digits
+            checked += 1
+    assert checked > 1000
+
+
+def test_indications_lag_the_truth_in_a_slam(slam):
+    for r in slam:
+        r["egt_degC"] = float(r["egt_degR"]) / 1.8 - 273.15
+    tau_egt = lag_s(slam, "egt_degC", "ind_egt_degC", 2.0)
+    tau_ff = lag_s(slam, "fuel_flow_pph", "ind_fuel_flow_pph", 2.0)
+    assert 0.5 <= tau_egt <= 3.0, tau_egt          # thermocouples (issue 13: 0.5-3 s)
+    assert 1.5 <= tau_ff <= 2.5, tau_ff            # fuel flow indication: about 2 s
+    last = slam[-1]                                 # settled: indication = truth
+    assert float(last["ind_n1"]) == pytest.approx(float(last["n1_pct"]), rel=1e-4)
+    assert float(last["ind_egt_degC"]) == pytest.approx(last["egt_degC"], abs=0.5)
+
+
+def test_the_reverser_will_not_deploy_in_the_air(tmp_path):
+    rows = run(tmp_path, "--alt-ft", "1500", "--mach", "0.25", "--on-ground", "0", "--at", "0",
+               "throttle=0", "--at", "1", "reverser=1", "--until", "5", "--every", "30")
+    assert max(col(rows, "reverser_pos")) == 0.0
+    assert min(col(rows, "thrust_lbf")) > 0.0
+
+
+def test_the_reverser_deploys_on_the_ground_only_at_forward_idle(tmp_path):
+    rows = run(tmp_path, "--mach", "0.18", "--on-ground", "1", "--at", "0", "throttle=0.5",
+               "--at", "1", "reverser=1", "--at", "4", "throttle=0", "--until", "9",
+               "--every", "12")
+    t = col(rows, "time_s")
+    pos = col(rows, "reverser_pos")
+    assert max(p for x, p in zip(t, pos) if x < 4.0) == 0.0     # lever forward: locked
+    assert pos[-1] == 1.0 and float(rows[-1]["alert_reverser_deployed"]) == 1.0
+    assert float(rows[-1]["thrust_lbf"]) < 0.0
+
+
+def test_no_start_air_no_rotation(tmp_path):
+    rows = run(tmp_path, "--init", "off", "--at", "0", "apu_bleed=0", "starter=1",
+               "--until", "20", "--every", "120")
+    assert max(col(rows, "n2_pct")) < 0.05 and max(col(rows, "duct_pressure_psig")) == 0.0
+    rows = run(tmp_path, "--init", "off", "--at", "0", "starter=1", "--until", "20",
+               "--every", "120")
+    assert 32.0 <= float(rows[0]["duct_pressure_psig"]) <= 47.0    # APU before the start
+    assert max(col(rows, "n2_pct")) > 10.0
+
+
+def test_a_reverser_command_outside_its_range_is_a_usage_error(tmp_path):
+    res = cli("engine", "cf6-class", "--at", "0", "reverser=2", check=False)
+    assert res.returncode == 2 and "reverser" in res.stderr and "Traceback" not in res.stderr
