@@ -82,6 +82,10 @@ SYSTEM_OUTPUTS = (
     ("propulsion/engine[{i}]/alert/autostart-fault", "out", "-", "0/1",
      "the autostart gave up"),
 )
+# the system outputs that change every frame (the rest change when the data bus samples them)
+SYS_REVERSER = [t[0] for t in SYSTEM_OUTPUTS].index("propulsion/engine[{i}]/reverser-position-norm")
+SYS_VALVE = [t[0] for t in SYSTEM_OUTPUTS].index("propulsion/engine[{i}]/start-valve-open")
+N_SYS_SAMPLED = [t[0] for t in SYSTEM_OUTPUTS].index("propulsion/engine[{i}]/alert/eng-fail")
 PNEUMATIC_INPUTS = (
     ("pneumatic/apu-bleed-cmd", "in", "-", "0/1", "APU bleed to the duct (default 1)"),
     ("pneumatic/ground-air-cmd", "in", "-", "0/1",
@@ -92,8 +96,8 @@ PNEUMATIC_INPUTS = (
 PNEUMATIC_DEFAULTS = {"pneumatic/apu-bleed-cmd": 1.0, "pneumatic/ground-air-cmd": 0.0,
                       "pneumatic/engine-bleed-cmd[{i}]": 1.0}
 DUCT = ("pneumatic/duct-pressure-psig", "out", "psig", "0..100", "start-air duct pressure")
-GROUND = ("gear/unit[{j}]/WOW", "in", "-", "0/1",
-          "JSBSim's weight on wheels of each gear unit: on the ground if any (reverser interlock)")
+GROUND = ("gear/wow", "in", "-", "0/1",
+          "JSBSim's weight on wheels (any gear unit): on the ground (reverser interlock)")
 AT_REST_FPS = 3.4             # ground speed below 2 kt: at rest (a ground cart can be connected)
 ENGINE_OUTPUTS = (
     ("propulsion/engine[{i}]/n1", "out", "%", "0..130", "fan (low-pressure) spool speed"),
@@ -300,7 +304,9 @@ class Bridge:
         self.apu_bleed = node(PNEUMATIC_INPUTS[0][0])
         self.ground_air = node(PNEUMATIC_INPUTS[1][0])
         self.duct = node(DUCT[0])
-        self.wow: tuple = ()                 # the gear units' (after the model is loaded)
+        self.wow = None                      # JSBSim's own (after the model is loaded)
+        self._sampled: list = [None] * len(feed_tanks)   # the indications last written
+        self._alerts: list = [None] * len(feed_tanks)    # and the alerts
         self._vg = node("velocities/vg-fps")
         self.feed = sorted(set(feed_tanks))            # the tanks the engines burn from
         self.feed_nodes = tuple(node(TANK[0].format(j=j)) for j in self.feed)
@@ -380,8 +386,8 @@ class Bridge:
         """The aircraft's tanks and autopilot properties, once the model is loaded."""
         names = [TANK[0].format(j=j) for j in range(64)]
         self.tanks = tuple(self._pm.get_node(n, False) for n in names if self._pm.hasNode(n))
-        wow = [GROUND[0].format(j=j) for j in range(64)]
-        self.wow = tuple(self._pm.get_node(n, False) for n in wow if self._pm.hasNode(n))
+        if self._pm.hasNode(GROUND[0]):
+            self.wow = self._pm.get_node(GROUND[0], False)
         if all(self._pm.hasNode(p) for p, *_ in AUTOPILOT):
             self.ap = tuple(self._pm.get_node(p, False) for p, *_ in AUTOPILOT)
             self.ap_surfaces = tuple(tuple(self._pm.get_node(p, True) for p in names)
@@ -428,7 +434,7 @@ class Bridge:
 
     def side(self) -> AircraftSide:
         """On the ground (any gear unit's weight on wheels), at rest, the pneumatic sources."""
-        on_ground = any(n.get_double_value() >= 0.5 for n in self.wow)
+        on_ground = self.wow is not None and self.wow.get_double_value() >= 0.5
         return AircraftSide(on_ground, on_ground and self._vg.get_double_value() < AT_REST_FPS,
                             self.apu_bleed.get_double_value() >= 0.5,
                             self.ground_air.get_double_value() >= 0.5,
@@ -466,9 +472,20 @@ class Bridge:
                 n.set_double_value(v)
             e.force.set_double_value(f)
         if systems is not None:
-            for e, s in zip(self.engines, systems):
-                for n, v in zip(e.system_outputs, system_output_values(s)):
-                    n.set_double_value(v)
+            for k, (e, s) in enumerate(zip(self.engines, systems)):
+                if s.indicated is not self._sampled[k]:     # sampled anew (plugin/installed.py)
+                    self._sampled[k] = s.indicated
+                    nodes, values = e.system_outputs, system_output_values(s)
+                    for j in range(N_SYS_SAMPLED):
+                        nodes[j].set_double_value(values[j])
+                    if s.alerts != self._alerts[k]:         # the alerts as they change
+                        self._alerts[k] = s.alerts
+                        for j in range(N_SYS_SAMPLED, len(nodes)):
+                            nodes[j].set_double_value(values[j])
+                else:                                       # the per-frame ones only
+                    e.system_outputs[SYS_REVERSER].set_double_value(
+                        0.0 if s.reverser is None else s.reverser.position_norm)
+                    e.system_outputs[SYS_VALVE].set_double_value(s.valve.valve_open_norm)
             self.duct.set_double_value(duct_psig)
 
     def set_feed_contents(self, lbm: list[float]) -> None:

@@ -48,6 +48,7 @@ class SystemsState(NamedTuple):
     starter_cmd: bool             # the effective starter switch of the last frame
     out: InstalledOutputs         # the last frame's outputs (the next frame reads them)
     since_sample_s: float = 0.0   # time since the oil and the indications were last sampled
+    valve_since_s: float = 0.0    # time since the start valve (closed) was last stepped
 
 
 @dataclass(frozen=True)
@@ -91,6 +92,9 @@ class InstalledEngine:
         self._period_s = systems.indications.sensors.update_period_s - 1e-9
         # the reverser at rest: stowed, locked, no unlock in progress (its step is skipped)
         self._r_rest = rev.initial_state(systems.reverser) if systems.reverser else None
+        self._r_rest_out = None if self._r_rest is None else rev.step(
+            systems.reverser, self._r_rest, rev.ReverserInputs(0.0, True, True, 0.0, 0.0),
+            0.0)[1]                                 # its outputs: stowed and locked
 
     # ------------------------------------------------------------- inputs of each system
     def _oil_inputs(self, o: EngineOutputs, inp: EngineInputs) -> oilm.OilInputs:
@@ -108,17 +112,15 @@ class InstalledEngine:
 
     # ------------------------------------------------------------- start
     def initial_state(self, o: EngineOutputs, inp: EngineInputs, side: AircraftSide,
-                      running: bool) -> SystemsState:
+                      running: bool, sample_phase: float = 0.0) -> SystemsState:
         """The systems settled on the engine's initial state: warm and pressurised where it
-        runs, soaked and still where it is at rest."""
+        runs, soaked and still where it is at rest. sample_phase (0..1): where in the data
+        bus's period this engine's first sample falls (the propulsion spreads its engines'
+        samples over the period, so that no frame carries all of them)."""
         s = self.s
         oil_s = oilm.initial_state(s.oil, self._oil_inputs(o, inp), running=running)
         _, oil_o = oilm.step(s.oil, oil_s, self._oil_inputs(o, inp), 0.0)
-        r_s = rev.initial_state(s.reverser) if s.reverser is not None else None
-        r_o = None
-        if r_s is not None:
-            _, r_o = rev.step(s.reverser, r_s, rev.ReverserInputs(
-                0.0, side.on_ground, True, 0.0, inp.flight.v0_ft_s), 0.0)
+        r_s, r_o = self._r_rest, self._r_rest_out
         v_s = sa.initial_valve(s.start_air, running=running, t_degR=inp.flight.t2_degR)
         pamb = inp.flight.pamb_psia
         _, v_o = sa.step_valve(s.start_air, v_s, sa.ValveInputs(
@@ -134,7 +136,8 @@ class InstalledEngine:
         i_s = ind.initial_state(s.indications, ii)
         _, indicated, alerts = ind.step(s.indications, i_s, ii, 0.0)
         out = InstalledOutputs(oil_o, r_o, v_o, a_o, indicated, alerts)
-        return SystemsState(oil_s, r_s, v_s, a_s, i_s, False, out)
+        return SystemsState(oil_s, r_s, v_s, a_s, i_s, False, out,
+                            sample_phase * max(self._period_s, 0.0))
 
     def _auto_inputs(self, c: Controls, o: EngineOutputs) -> ast.AutostartInputs:
         return ast.AutostartInputs(c.autostart, c.starter, c.cutoff, c.ignition, o.n2_pct,
@@ -149,6 +152,22 @@ class InstalledEngine:
         last: the engine's outputs of the last frame; duct_psig: the pneumatic duct. Returns
         (model state, systems state, common outputs, InstalledOutputs, the inputs the model
         was stepped with)."""
+        since = sstate.since_sample_s + dt_s
+        out = sstate.out
+        if since < self._period_s and not (c.starter or c.autostart) \
+                and c.reverser_cmd_norm <= 0.0 and sstate.reverser is self._r_rest \
+                and out.valve.valve_open_norm == 0.0 and (
+                    out.autostart is None or out.autostart.state == "off"):
+            # nothing but the engine moves in this frame: no start, the reverser stowed and
+            # locked, the oil and the sensors between two samples of the data bus
+            mstate, d = model.step(mstate, inp, dt_s)
+            return mstate, SystemsState(sstate.oil, sstate.reverser, sstate.valve,
+                                        sstate.autostart, sstate.indications, False, out, since,
+                                        sstate.valve_since_s + dt_s), outputs(d), out, inp
+        return self._step(model, mstate, sstate, inp, c, last, side, duct_psig, dt_s)
+
+    def _step(self, model, mstate, sstate: SystemsState, inp: EngineInputs, c: Controls,
+              last: EngineOutputs, side: AircraftSide, duct_psig: float, dt_s: float):
         s = self.s
         fl = inp.flight
         pamb = fl.pamb_psia
@@ -166,17 +185,27 @@ class InstalledEngine:
         cmd_open = starter and (last.starter_engaged or not sstate.starter_cmd)
         if inp.supply.start_air_psia is not None:      # a duct pressure given (engine CLI)
             duct_psig = inp.supply.start_air_psia - pamb
-        v_s, v_o = sa.step_valve(s.start_air, sstate.valve, sa.ValveInputs(
-            cmd_open, duct_psig, pamb, last.n2_pct, fl.t2_degR), dt_s)
+        since = sstate.since_sample_s + dt_s
+        sample = since >= self._period_s              # the oil and the sensors sampled (bus)
+        v_dt = sstate.valve_since_s + dt_s
+        v_o = sstate.out.valve
+        if cmd_open or v_o.valve_open_norm > 0.0 or sample:
+            v_s, v_o = sa.step_valve(s.start_air, sstate.valve, sa.ValveInputs(
+                cmd_open, duct_psig, pamb, last.n2_pct, fl.t2_degR), v_dt)
+            v_dt = 0.0
+        else:                  # closed and staying closed: the starter cools, seen at the bus
+            v_s = sstate.valve
         # reverser: interlocks, the EEC's reverse schedule, the fan's exit area
         r_s, r_o = sstate.reverser, None
         health = inp.health
         if r_s is not None:
             r_o0 = sstate.out.reverser
-            if c.reverser_cmd_norm > 0.0 or not r_o0.locked or r_s != self._r_rest:
+            if c.reverser_cmd_norm > 0.0 or r_s is not self._r_rest:
                 r_s, r_o = rev.step(s.reverser, r_s, rev.ReverserInputs(
                     c.reverser_cmd_norm, side.on_ground, c.throttle_norm <= THROTTLE_IDLE_NORM,
                     max(last.p3_psia - pamb, 0.0), fl.v0_ft_s), dt_s)
+                if r_o.locked and r_s == self._r_rest:
+                    r_s, r_o = self._r_rest, self._r_rest_out    # back at rest: skipped again
             else:
                 r_o = r_o0                               # stowed, locked, not commanded
             rp = s.reverser
@@ -188,16 +217,19 @@ class InstalledEngine:
             if r_o.bypass_area_factor != 1.0:
                 health = health._replace(
                     bypass_nozzle_area=health.bypass_nozzle_area * r_o.bypass_area_factor)
-        supply = Supply(inp.supply.fuel, v_o.supply_psia)
-        einp = EngineInputs(fl, cmd, inp.loads, supply, health, inp.sensed)
+        if cmd is inp.command and health is inp.health and not starter \
+                and v_o.valve_open_norm == 0.0:
+            einp = inp          # nothing changed it, and no starter to take the duct's air
+        else:
+            einp = EngineInputs(fl, cmd, inp.loads, Supply(inp.supply.fuel, v_o.supply_psia),
+                                health, inp.sensed)
         mstate, d = model.step(mstate, einp, dt_s)
         o = outputs(d)
         if r_o is not None and not r_o.locked:
             o = o._replace(thrust_lbf=rev.net_thrust_lbf(
                 s.reverser, r_o, o.thrust_core_lbf, o.thrust_bypass_lbf, o.w_bypass_lbm_s,
                 fl.v0_ft_s))
-        since = sstate.since_sample_s + dt_s
-        if since >= self._period_s:             # the oil and the sensors sampled (data bus)
+        if sample:
             oil_s, oil_o = oilm.step(s.oil, sstate.oil, self._oil_inputs(o, einp), since)
             fault = a_o.fault if a_o is not None else False
             i_s, indicated, alerts = ind.step(s.indications, sstate.indications,
@@ -210,9 +242,12 @@ class InstalledEngine:
             last_out = sstate.out
             oil_s, oil_o, i_s = sstate.oil, last_out.oil, sstate.indications
             indicated, alerts = last_out.indicated, last_out.alerts
-        out = InstalledOutputs(oil_o, r_o, v_o, a_o, indicated, alerts)
-        return mstate, SystemsState(oil_s, r_s, v_s, a_s, i_s, starter, out, since), o, out, \
-            einp
+        out = sstate.out
+        if not (oil_o is out.oil and r_o is out.reverser and v_o is out.valve
+                and a_o is out.autostart and indicated is out.indicated):
+            out = InstalledOutputs(oil_o, r_o, v_o, a_o, indicated, alerts)
+        return mstate, SystemsState(oil_s, r_s, v_s, a_s, i_s, starter, out, since, v_dt), o, \
+            out, einp
 
 
 ALERT_NAMES = ind.Alerts._fields

@@ -34,6 +34,9 @@ MARGIN = 1.5                  # budget >= 1.5 x the measured cost (50 % margin)
 DEMOTE_AFTER_S = 1.0          # sustained overruns before an engine is demoted
 PROMOTE_AFTER_S = 10.0        # sustained margin before one is promoted back
 S_PER_H = 3600.0
+# the duct with no start drawing on it is recomputed at the engine data bus rate (its only
+# reader is the cockpit and the next start's first frame)
+DUCT_PERIOD_S = 0.05
 
 
 class Propulsion:
@@ -75,6 +78,8 @@ class Propulsion:
         self.systems: list = [None] * n             # InstalledOutputs per engine
         self.duct_psig = 0.0
         self.side = AircraftSide()
+        self._duct_side = None                      # the side the duct was last computed for
+        self._duct_age_s = 0.0
         self.feed_tanks = None if feed_tanks is None else list(feed_tanks)
         self.tanks = sorted(set(feed_tanks)) if feed_tanks is not None else []
         self._tank_slot = [self.tanks.index(j) for j in feed_tanks] if feed_tanks else []
@@ -157,7 +162,7 @@ class Propulsion:
             self.outs[i] = outputs(d)
             self.forces_lbf[i] = self.outs[i].thrust_lbf
             self.sys_states[i] = self.installed[i].initial_state(self.outs[i], inp, side,
-                                                                 running[i])
+                                                                 running[i], i / self.n)
             self.systems[i] = self.sys_states[i].out
         self.duct_psig = self._duct(amb, side)
         return self.outs
@@ -225,7 +230,14 @@ class Propulsion:
         forces in self.forces_lbf."""
         self.t_s = t_s
         side = self.side = side or self.side
-        duct = self.duct_psig = self._duct(amb, side)
+        self._duct_age_s += dt_s
+        if self._duct_age_s >= DUCT_PERIOD_S or side != self._duct_side or any(
+                c.starter for c in controls) or any(
+                s.valve.valve_open_norm > 0.0 for s in self.systems):
+            self.duct_psig = self._duct(amb, side)   # a start draws on it: every frame
+            self._duct_age_s = 0.0
+            self._duct_side = side
+        duct = self.duct_psig
         fcs = self._flight(amb)
         fuel = self._fuel_available(tank_lbm)
         left = list(tank_lbm) if tank_lbm is not None and self.feed_tanks is not None else None
@@ -244,15 +256,9 @@ class Propulsion:
             if self.slow_hook is not None and self.active[i] == "aerothermo":
                 _busy(self.slow_hook(t_s))
             self.outs[i] = o
-            self.systems[i] = sysout
-            if sysout.alerts != before.alerts:
-                self._alert_events(t_s, i, before.alerts, sysout.alerts)
-            if sysout.autostart is not None and sysout.autostart.event:
-                self.events.append((t_s, f"engine {i}: autostart: {sysout.autostart.event}"))
-            if sysout.valve.duty_exceeded != before.valve.duty_exceeded:
-                self.events.append((t_s, f"engine {i}: starter " + (
-                    "past its duty-cycle limit: torque reduced until it cools"
-                    if sysout.valve.duty_exceeded else "cooled: duty cycle restored")))
+            if sysout is not before:                    # the systems' outputs changed
+                self.systems[i] = sysout
+                self._system_events(t_s, i, before, sysout)
             self.forces_lbf[i] = o.thrust_lbf
             want = o.fuel_flow_pph / S_PER_H * dt_s
             if left is not None:
@@ -263,6 +269,17 @@ class Propulsion:
                 got = want
             self.burned_lbm[i] += got
         return left
+
+    def _system_events(self, t_s: float, i: int, before, now) -> None:
+        """Alerts set and cleared, the autostart's messages, the starter's duty cycle."""
+        if now.alerts != before.alerts:
+            self._alert_events(t_s, i, before.alerts, now.alerts)
+        if now.autostart is not None and now.autostart.event:
+            self.events.append((t_s, f"engine {i}: autostart: {now.autostart.event}"))
+        if now.valve.duty_exceeded != before.valve.duty_exceeded:
+            self.events.append((t_s, f"engine {i}: starter " + (
+                "past its duty-cycle limit: torque reduced until it cools"
+                if now.valve.duty_exceeded else "cooled: duty cycle restored")))
 
     def _alert_events(self, t_s: float, i: int, before, after) -> None:
         for name, on in alert_changes(before, after):

@@ -28,13 +28,13 @@ from plugin.svg import PANEL_H as H, PANEL_W as W, panel, panels_svg  # noqa: E4
 BLUE, ORANGE, GREY = "#1f77b4", "#ff7f0e", "#7f7f7f"
 
 
-def fly(script: str, *args: str) -> list[dict]:
+def fly(script: str, *args: str, every: int = 6) -> list[dict]:
     print(f"flying {script} ...", file=sys.stderr, flush=True)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "f.csv"
         with redirect_stdout(io.StringIO()), redirect_stderr(io.StringIO()):
             rc = main(["fly", str(ROOT / "scripts" / script), "--no-rerun", "--csv", str(out),
-                       "--every", "6", *args])
+                       "--every", str(every), *args])
         if rc != 0:
             raise SystemExit(f"{script}: fly exited {rc}")
         return list(csv.DictReader(out.open()))
@@ -59,7 +59,7 @@ def distance(rows, t0):
 
 
 def cold_start(out_dir: Path) -> Path:
-    rows = fly("b747p_cold_soak_start.xml")
+    rows = fly("b747p_cold_soak_start.xml", every=60)       # 2 Hz over 10 minutes
     e = "propulsion/engine[3]/"
     t_end = float(rows[-1]["time_s"])
     spec = [("N2 %", {"N2": series(rows, e + "n2")}, "%"),
@@ -89,7 +89,8 @@ def cold_start(out_dir: Path) -> Path:
 def rto(out_dir: Path) -> Path:
     plain = fly("b747p_rejected_takeoff.xml")
     rev = fly("b747p_rejected_takeoff_reverse.xml")
-    t_abort = next(float(r["time_s"]) for r in rev if float(r["velocities/vc-kts"]) >= 120.0)
+    vc = [float(r["velocities/vc-kts"]) for r in rev]
+    t_abort = float(rev[vc.index(max(vc))]["time_s"])          # the abort at 120 kt
     t0 = t_abort - 2.0
     t_end = 16.0
     e = "propulsion/engine[0]/"
