@@ -58,6 +58,14 @@ def distance(rows, t0):
     return out
 
 
+def write(path: Path, spec, t_end: float, colours: dict, caption: str) -> Path:
+    """Six panels (title, {name: line}, unit) in two columns, one SVG file."""
+    body = [panel((k % 2) * W, (k // 2) * H, title, t_end, lines, colours, unit=unit)
+            for k, (title, lines, unit) in enumerate(spec)]
+    path.write_text(panels_svg(body, 2, 3, caption))
+    return path
+
+
 def cold_start(out_dir: Path) -> Path:
     rows = fly("b747p_cold_soak_start.xml", every=60)       # 2 Hz over 10 minutes
     e = "propulsion/engine[3]/"
@@ -74,16 +82,11 @@ def cold_start(out_dir: Path) -> Path:
                 "true": series(rows, e + "oil-quantity-qt"),
                 "ind": series(rows, e + "indicated/oil-quantity-qt")}, "qt"),
             ("ground speed", {"true": series(rows, "velocities/vg-fps", 0.592484)}, "kt")]
-    body = [panel((k % 2) * W, (k // 2) * H, title, t_end,
-                  {n: line for n, line in lines.items()},
-                  {"N2": BLUE, "true": BLUE, "ind": ORANGE}, unit=unit)
-            for k, (title, lines, unit) in enumerate(spec)]
-    svg = panels_svg(body, 2, 3, "b747p_cold_soak_start, engine 3 (started first): OAT -10 C, "
-                     "engines started 3, 2, 1, 0, take-off power once every engine's indicated oil "
-                     "temperature reads 40 C")
-    path = out_dir / "systems_cold_start.svg"
-    path.write_text(svg)
-    return path
+    return write(out_dir / "systems_cold_start.svg", spec, t_end,
+                 {"N2": BLUE, "true": BLUE, "ind": ORANGE},
+                 "b747p_cold_soak_start, engine 3 (started first): OAT -10 C, engines started 3, "
+                 "2, 1, 0, take-off power once every engine's indicated oil temperature reads "
+                 "40 C")
 
 
 def rto(out_dir: Path) -> Path:
@@ -112,15 +115,11 @@ def rto(out_dir: Path) -> Path:
             ("engine 0 EGT with reverse: true (blue), indicated (orange)", {
                 "rev": cut(series(rev, e + "egt-degC", 1.0, t0)),
                 "ind": cut(series(rev, e + "indicated/egt-degC", 1.0, t0))}, "C")]
-    body = [panel((k % 2) * W, (k // 2) * H, title, t_end, lines,
-                  {"rev": BLUE, "plain": GREY, "ind": ORANGE}, unit=unit)
-            for k, (title, lines, unit) in enumerate(spec)]
-    svg = panels_svg(body, 2, 3, "rejected take-off at 120 kt, maximum brakes: with maximum "
-                     "reverse (b747p_rejected_takeoff_reverse) and without (b747p_rejected_takeoff)"
-                     "; time from 2 s before the abort")
-    path = out_dir / "systems_rto.svg"
-    path.write_text(svg)
-    return path
+    return write(out_dir / "systems_rto.svg", spec, t_end,
+                 {"rev": BLUE, "plain": GREY, "ind": ORANGE},
+                 "rejected take-off at 120 kt, maximum brakes: with maximum reverse "
+                 "(b747p_rejected_takeoff_reverse) and without (b747p_rejected_takeoff); time from "
+                 "2 s before the abort")
 
 
 if __name__ == "__main__":
