@@ -307,6 +307,7 @@ class Bridge:
         self.wow = None                      # JSBSim's own (after the model is loaded)
         self._sampled: list = [None] * len(feed_tanks)   # the indications last written
         self._alerts: list = [None] * len(feed_tanks)    # and the alerts
+        self._written: list = [None] * len(feed_tanks)   # the systems' outputs last written
         self._vg = node("velocities/vg-fps")
         self.feed = sorted(set(feed_tanks))            # the tanks the engines burn from
         self.feed_nodes = tuple(node(TANK[0].format(j=j)) for j in self.feed)
@@ -482,10 +483,11 @@ class Bridge:
                         self._alerts[k] = s.alerts
                         for j in range(N_SYS_SAMPLED, len(nodes)):
                             nodes[j].set_double_value(values[j])
-                else:                                       # the per-frame ones only
+                elif s is not self._written[k]:             # the per-frame ones only
                     e.system_outputs[SYS_REVERSER].set_double_value(
                         0.0 if s.reverser is None else s.reverser.position_norm)
                     e.system_outputs[SYS_VALVE].set_double_value(s.valve.valve_open_norm)
+                self._written[k] = s
             self.duct.set_double_value(duct_psig)
 
     def set_feed_contents(self, lbm: list[float]) -> None:

@@ -154,17 +154,32 @@ class InstalledEngine:
         was stepped with)."""
         since = sstate.since_sample_s + dt_s
         out = sstate.out
-        if since < self._period_s and not (c.starter or c.autostart) \
-                and c.reverser_cmd_norm <= 0.0 and sstate.reverser is self._r_rest \
-                and out.valve.valve_open_norm == 0.0 and (
-                    out.autostart is None or out.autostart.state == "off"):
-            # nothing but the engine moves in this frame: no start, the reverser stowed and
-            # locked, the oil and the sensors between two samples of the data bus
-            mstate, d = model.step(mstate, inp, dt_s)
+        if (c.starter or c.autostart) or c.reverser_cmd_norm > 0.0 \
+                or sstate.reverser is not self._r_rest or out.valve.valve_open_norm != 0.0 \
+                or not (out.autostart is None or out.autostart.state == "off") \
+                or inp.supply.start_air_psia is not None:
+            return self._step(model, mstate, sstate, inp, c, last, side, duct_psig, dt_s)
+        # nothing but the engine moves: no start, the start valve closed, the reverser stowed
+        # and locked; between two samples of the data bus the oil and the sensors hold
+        mstate, d = model.step(mstate, inp, dt_s)
+        o = outputs(d)
+        v_dt = sstate.valve_since_s + dt_s
+        if since < self._period_s:
             return mstate, SystemsState(sstate.oil, sstate.reverser, sstate.valve,
                                         sstate.autostart, sstate.indications, False, out, since,
-                                        sstate.valve_since_s + dt_s), outputs(d), out, inp
-        return self._step(model, mstate, sstate, inp, c, last, side, duct_psig, dt_s)
+                                        v_dt), o, out, inp
+        s = self.s
+        fl = inp.flight
+        v_s, v_o = sa.step_valve(s.start_air, sstate.valve, sa.ValveInputs(
+            False, duct_psig, fl.pamb_psia, o.n2_pct, fl.t2_degR), v_dt)
+        oil_s, oil_o = oilm.step(s.oil, sstate.oil, self._oil_inputs(o, inp), since)
+        a_o = out.autostart
+        i_s, indicated, alerts = ind.step(s.indications, sstate.indications, self._ind_inputs(
+            o, oil_o, out.reverser, False, not side.on_ground, inp.fuel_on,
+            a_o is not None and a_o.fault), since)
+        out = InstalledOutputs(oil_o, out.reverser, v_o, a_o, indicated, alerts)
+        return mstate, SystemsState(oil_s, sstate.reverser, v_s, sstate.autostart, i_s, False,
+                                    out, 0.0, 0.0), o, out, inp
 
     def _step(self, model, mstate, sstate: SystemsState, inp: EngineInputs, c: Controls,
               last: EngineOutputs, side: AircraftSide, duct_psig: float, dt_s: float):
