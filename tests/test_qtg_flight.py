@@ -97,6 +97,8 @@ def by_model(results) -> dict:
 @pytest.mark.slow
 def test_every_result_is_a_peer_with_plots_of_both_aircraft(quick_results):
     for tid, results in quick_results.items():
+        if tid == "part60-1e2-stopping-reverse":
+            continue                          # no peer: its own test below
         assert sorted(r.model for r in results) == ["aerothermo", "tf"]
         for r in results:
             assert r.id == f"{tid}-{r.model}"
@@ -129,7 +131,7 @@ def test_engine_failure_yaws_both_aircraft_toward_the_dead_engine(quick_results)
 @pytest.mark.slow
 def test_rejected_take_off_stops_both_aircraft(quick_results):
     for model, r in by_model(quick_results["part60-1e1-stopping-no-reverse"]).items():
-        assert "1.e.2" in r.condition and "reverser" in r.condition
+        assert "1.e.2" in r.condition and "part60-1e2-stopping-reverse" in r.condition
         for fig in (r.measured, r.reference):
             assert fig["brakes_at_kcas"] == pytest.approx(flight.ABORT_KT[1], abs=1.0)
             assert 0.2 < fig["mean_deceleration_g"] < 0.7
@@ -138,3 +140,21 @@ def test_rejected_take_off_stops_both_aircraft(quick_results):
             r.reference["stopping_distance_ft"], rel=0.4)
         speed = r.plots[1].series[0]
         assert speed.y[0] == pytest.approx(flight.ABORT_KT[1], abs=2.0) and speed.y[-1] < 1.0
+
+
+@pytest.mark.slow
+def test_reverse_thrust_shortens_the_stop(quick_results):
+    """1.e.2: the same abort with maximum reverse stops shorter than without (the plug-in's own
+    aircraft beside itself: the stock B747 has no reverser a runscript can command)."""
+    results = quick_results["part60-1e2-stopping-reverse"]
+    assert sorted(r.model for r in results) == ["aerothermo", "tf"]
+    for r in results:
+        assert r.kind == "none" and r.passed is None
+        assert set(r.measured) == set(r.reference)
+        json.dumps(r.record(), allow_nan=False)
+        assert r.measured["brakes_at_kcas"] == pytest.approx(flight.ABORT_KT[1], abs=1.0)
+        assert r.measured["stopping_distance_ft"] < r.reference["stopping_distance_ft"]
+        assert r.measured["shorter_than_without_pct"] > 0.0
+        assert [s.name for s in r.plots[0].series] == [
+            f"B747P, cf6-class {r.model}, maximum reverse",
+            f"B747P, cf6-class {r.model}, no reverse"]

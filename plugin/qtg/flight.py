@@ -5,6 +5,9 @@ with its own four table engines (a peer: shown beside ours, no pass or fail).
   engine 0 cut at 140 kt, right rudder 1.5 s later; heading, bank and sideslip after the cut.
 - 1.e.1, stopping without reverse thrust: scripts/b747p_rejected_takeoff.xml, take-off thrust,
   at 120 kt throttles to idle and maximum brakes; stopping distance and time.
+- 1.e.2, stopping with reverse thrust: scripts/b747p_rejected_takeoff_reverse.xml, the same abort
+  with the four reversers to maximum reverse; beside the same aircraft without reverse (the
+  stock B747's table engines have no reverser the runscript can command: no peer).
 
 The peer flies the runscript rewritten by bridge.stock_b747_script: the same initial condition,
 events and conditions, the engine commands in JSBSim's own properties. Its engine cut is checked,
@@ -31,6 +34,8 @@ CUT_WINDOW_S = (10.0, 6.0)                   # measured after the cut: full, qui
 BEFORE_CUT_S = 2.0                           # plotted before the cut
 REJECTED_TAKEOFF = "b747p_rejected_takeoff.xml"
 ABORT_EVENT = "abort"
+REJECTED_TAKEOFF_REVERSE = "b747p_rejected_takeoff_reverse.xml"
+ABORT_REVERSE_EVENT = "abort: idle, maximum brakes, reversers deployed to maximum reverse"
 ABORT_KT = (120.0, 60.0)                     # the abort speed: full, quick
 STOPPED_KT = 0.5                             # ground speed below which the aircraft has stopped
 STOP_LIMIT_S = 90.0                          # after the abort: no stop by then is an error
@@ -217,10 +222,10 @@ def _stop_figures(run: Run) -> tuple[dict, int, int]:
             "thrust_at_stop_lbf": round(sum(run.thrust[ks]))}, ka, ks
 
 
-def _stop_plots(runs: list[tuple[Run, int, int]]) -> list[Plot]:
-    vd = Plot("1.e.1: ground speed along the runway (take-off run, abort, stop)",
+def _stop_plots(runs: list[tuple[Run, int, int]], test: str = "1.e.1") -> list[Plot]:
+    vd = Plot(f"{test}: ground speed along the runway (take-off run, abort, stop)",
               "distance from brake release ft", "ground speed kt")
-    vt = Plot("1.e.1: ground speed after brake application", "time from brake application s",
+    vt = Plot(f"{test}: ground speed after brake application", "time from brake application s",
               "ground speed kt")
     for run, ka, ks in runs:
         t0 = run.motion[ka].t_s
@@ -270,10 +275,48 @@ def run_stopping(ctx) -> list[Result]:
                 f"take-off thrust from brake release; at {abort:g} KCAS all throttles to idle and "
                 f"maximum brakes (fcs/left- and right-brake-cmd-norm = 1) together, no spoilers, "
                 f"no reverse; distance and time from brake application to a stop (ground speed "
-                f"below {STOPPED_KT:g} kt). 1.e.2 (stopping with reverse thrust) comes with the "
-                f"thrust reverser",
+                f"below {STOPPED_KT:g} kt). 1.e.2 (stopping with reverse thrust): "
+                f"part60-1e2-stopping-reverse",
                 meas, ref, PEER_TOLERANCE, f"{P60} 1.e.1; {PEER_SOURCE}", "peer", None,
                 _stop_plots([(ours, ka, ks), (peer, pa, ps)]), model))
+    return out
+
+
+def run_stopping_reverse(ctx) -> list[Result]:
+    """1.e.2: the rejected take-off with maximum reverse, beside the same aircraft without."""
+    abort = ABORT_KT[ctx.quick]
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        plain = runscript_variant(_script(REJECTED_TAKEOFF), Path(tmp) / REJECTED_TAKEOFF,
+                                  triggers={ABORT_EVENT: abort})
+        rev = runscript_variant(_script(REJECTED_TAKEOFF_REVERSE),
+                                Path(tmp) / REJECTED_TAKEOFF_REVERSE,
+                                triggers={ABORT_REVERSE_EVENT: abort})
+        for model in ctx.models:
+            ctx.progress(f"B747P {model}: rejected take-off at {abort:g} kt, without and with "
+                         "reverse")
+            without = fly_ours(plain, model, ctx, _StopAfterStop())
+            without.name += ", no reverse"
+            ref, pa, ps = _stop_figures(without)
+            ours = fly_ours(rev, model, ctx, _StopAfterStop())
+            ours.name += ", maximum reverse"
+            meas, ka, ks = _stop_figures(ours)
+            shorter = 100.0 * (1.0 - meas["stopping_distance_ft"] / ref["stopping_distance_ft"])
+            meas["shorter_than_without_pct"] = round(shorter, 1)
+            ref["shorter_than_without_pct"] = 0.0
+            plots = _stop_plots([(ours, ka, ks), (without, pa, ps)], "1.e.2")
+            out.append(Result(
+                f"part60-1e2-stopping-reverse-{model}",
+                "Part 60 1.e.2 stopping, reverse thrust",
+                f"{REJECTED_TAKEOFF_REVERSE}: as 1.e.1 (reset00, take-off thrust, at {abort:g} "
+                f"KCAS throttles to idle and maximum brakes) with the four reversers commanded to "
+                f"maximum reverse at the same moment (reverse power once the sleeves are 90 % "
+                f"deployed, reverse idle at 60 kt, stowed at 20 kt); beside the same aircraft and "
+                f"abort without reverse ({REJECTED_TAKEOFF})",
+                meas, ref, "none: the same aircraft without reverse, shown beside it (no public "
+                "747-400 stopping figure with reverse was found)",
+                f"{P60} 1.e.2; reference: the plug-in's own B747P without reverse", "none", None,
+                plots, model))
     return out
 
 
@@ -282,4 +325,6 @@ TESTS = [
             "(heading, bank, sideslip; the stock JSBSim B747 beside it)", run_engine_cut),
     QtgTest("part60-1e1-stopping-no-reverse", "Part 60 1.e.1 stopping without reverse thrust "
             "(the stock JSBSim B747 beside it)", run_stopping),
+    QtgTest("part60-1e2-stopping-reverse", "Part 60 1.e.2 stopping with reverse thrust (the same "
+            "aircraft without reverse beside it)", run_stopping_reverse),
 ]
