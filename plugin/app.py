@@ -150,6 +150,9 @@ class Flight:
         except ValueError as exc:
             raise ConfigError(str(exc)) from None
         bridge = Bridge.load(script, data_root(), list(inst.feed_tanks), info, warn=opts.warn)
+        if inst.reference_height_on_gear_ft is not None:
+            bridge.radio_ground_agl_ft = inst.reference_height_on_gear_ft \
+                + inst.radio_altitude_ground_ft
         bridge.run()                       # the script's events at t = 0 are applied here
         trim = opts.trim or bridge.trim_requested()
         if trim:

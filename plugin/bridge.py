@@ -97,7 +97,8 @@ PNEUMATIC_DEFAULTS = {"pneumatic/apu-bleed-cmd": 1.0, "pneumatic/ground-air-cmd"
                       "pneumatic/engine-bleed-cmd[{i}]": 1.0}
 DUCT = ("pneumatic/duct-pressure-psig", "out", "psig", "0..100", "start-air duct pressure")
 GROUND = ("gear/wow", "in", "-", "0/1",
-          "JSBSim's weight on wheels (any gear unit): on the ground (reverser interlock)")
+          "JSBSim's weight on wheels (any gear unit), or a radio altitude (position/h-agl-ft less "
+          "installation.toml [ground]) below 10 ft: on the ground (reverser interlock)")
 AT_REST_FPS = 3.4             # ground speed below 2 kt: at rest (a ground cart can be connected)
 ENGINE_OUTPUTS = (
     ("propulsion/engine[{i}]/n1", "out", "%", "0..130", "fan (low-pressure) spool speed"),
@@ -305,6 +306,9 @@ class Bridge:
         self.ground_air = node(PNEUMATIC_INPUTS[1][0])
         self.duct = node(DUCT[0])
         self.wow = None                      # JSBSim's own (after the model is loaded)
+        # the height above the runway (position/h-agl-ft) below which the radio altitude reads
+        # less than the installation's ground threshold (None: weight on wheels only)
+        self.radio_ground_agl_ft: float | None = None
         self._sampled: list = [None] * len(feed_tanks)   # the indications last written
         self._alerts: list = [None] * len(feed_tanks)    # and the alerts
         self._written: list = [None] * len(feed_tanks)   # the systems' outputs last written
@@ -435,7 +439,9 @@ class Bridge:
 
     def side(self) -> AircraftSide:
         """On the ground (any gear unit's weight on wheels), at rest, the pneumatic sources."""
-        on_ground = self.wow is not None and self.wow.get_double_value() >= 0.5
+        on_ground = (self.wow is not None and self.wow.get_double_value() >= 0.5) or (
+            self.radio_ground_agl_ft is not None
+            and self._agl.get_double_value() < self.radio_ground_agl_ft)
         return AircraftSide(on_ground, on_ground and self._vg.get_double_value() < AT_REST_FPS,
                             self.apu_bleed.get_double_value() >= 0.5,
                             self.ground_air.get_double_value() >= 0.5,

@@ -18,6 +18,10 @@ class Installation:
     feed_tanks: tuple[int, ...]
     model: str = "aerothermo"         # [propulsion] model: aerothermo, tf or auto
     budget_ms: float | None = None    # [propulsion] budget_ms: engine work per frame (auto)
+    # [ground]: JSBSim's reference point's height above the runway on the gear, and the radio
+    # altitude below which the aircraft counts as on the ground (None: weight on wheels only)
+    reference_height_on_gear_ft: float | None = None
+    radio_altitude_ground_ft: float = 10.0
 
 
 def load_installation(aircraft: str) -> Installation:
@@ -45,5 +49,11 @@ def load_installation(aircraft: str) -> Installation:
         model = ps.take_str("model", MODEL_CHOICES)
         budget = ps.take_float("budget_ms", 0.001, 1000.0) if ps.has("budget_ms") else None
         ps.finish()
+    ref_h, radalt = None, 10.0
+    if top.has("ground"):
+        gs = top.section("ground")
+        ref_h = gs.take_float("reference_height_on_gear_ft", 0.0, 100.0)
+        radalt = gs.take_float("radio_altitude_ground_ft", 0.0, 100.0)
+        gs.finish()
     top.finish()
-    return Installation(aircraft, tuple(types), tuple(tanks), model, budget)
+    return Installation(aircraft, tuple(types), tuple(tanks), model, budget, ref_h, radalt)

@@ -26,6 +26,7 @@ from .systems import start_air as sa
 
 THROTTLE_IDLE_NORM = 0.02     # the forward lever counts as at idle below this (reverser interlock)
 STARTING_PHASES = ("crank", "lightoff", "start")
+QUIET_AUTOSTART = ("off",)    # no sequence running (done becomes off when the switch is released)
 
 
 class InstalledOutputs(NamedTuple):
@@ -104,6 +105,8 @@ class InstalledEngine:
 
     def _ind_inputs(self, o: EngineOutputs, oil, r, valve_open: bool, in_flight: bool,
                     fuel_on: bool, fault: bool) -> ind.IndicationInputs:
+        """fuel_on: the crew's fuel control switch at RUN (the EICAS's inhibit: a dry tank still
+        leaves ENG FAIL to show)."""
         return ind.IndicationInputs(
             o.n1_pct, o.n2_pct, o.egt_degR, o.fuel_flow_pph, o.p3_psia, oil.pressure_psid,
             oil.temperature_degR, oil.quantity_qt, oil.filter_bypass,
@@ -130,19 +133,21 @@ class InstalledEngine:
         if a_s is not None:
             c = inp.command
             _, a_o = ast.step(s.autostart, a_s, self._auto_inputs(
-                Controls(0.0, c.cutoff, c.starter, c.ignition), o), 0.0)
+                Controls(0.0, c.cutoff, c.starter, c.ignition), o, side), 0.0)
         fault = a_o.fault if a_o is not None else False
-        ii = self._ind_inputs(o, oil_o, r_o, False, not side.on_ground, inp.fuel_on, fault)
+        ii = self._ind_inputs(o, oil_o, r_o, False, not side.on_ground,
+                              not inp.command.cutoff, fault)
         i_s = ind.initial_state(s.indications, ii)
         _, indicated, alerts = ind.step(s.indications, i_s, ii, 0.0)
         out = InstalledOutputs(oil_o, r_o, v_o, a_o, indicated, alerts)
         return SystemsState(oil_s, r_s, v_s, a_s, i_s, False, out,
                             sample_phase * max(self._period_s, 0.0))
 
-    def _auto_inputs(self, c: Controls, o: EngineOutputs) -> ast.AutostartInputs:
+    def _auto_inputs(self, c: Controls, o: EngineOutputs,
+                     side: AircraftSide) -> ast.AutostartInputs:
         return ast.AutostartInputs(c.autostart, c.starter, c.cutoff, c.ignition, o.n2_pct,
                                    o.egt_degR, o.lit, o.phase == "run", self.s.cutout_pct,
-                                   self.s.start_egt_limit_degR)
+                                   self.s.start_egt_limit_degR, not side.on_ground)
 
     # ------------------------------------------------------------- the frame
     def step(self, model, mstate, sstate: SystemsState, inp: EngineInputs, c: Controls,
@@ -154,9 +159,11 @@ class InstalledEngine:
         was stepped with)."""
         since = sstate.since_sample_s + dt_s
         out = sstate.out
-        if (c.starter or c.autostart) or c.reverser_cmd_norm > 0.0 \
+        auto = out.autostart
+        if c.starter or c.reverser_cmd_norm > 0.0 \
                 or sstate.reverser is not self._r_rest or out.valve.valve_open_norm != 0.0 \
-                or not (out.autostart is None or out.autostart.state == "off") \
+                or (auto is not None and (auto.state not in QUIET_AUTOSTART or (
+                    c.autostart and not last.lit and side.on_ground))) \
                 or inp.supply.start_air_psia is not None:
             return self._step(model, mstate, sstate, inp, c, last, side, duct_psig, dt_s)
         # nothing but the engine moves: no start, the start valve closed, the reverser stowed
@@ -175,7 +182,7 @@ class InstalledEngine:
         oil_s, oil_o = oilm.step(s.oil, sstate.oil, self._oil_inputs(o, inp), since)
         a_o = out.autostart
         i_s, indicated, alerts = ind.step(s.indications, sstate.indications, self._ind_inputs(
-            o, oil_o, out.reverser, False, not side.on_ground, inp.fuel_on,
+            o, oil_o, out.reverser, False, not side.on_ground, not c.cutoff,
             a_o is not None and a_o.fault), since)
         out = InstalledOutputs(oil_o, out.reverser, v_o, a_o, indicated, alerts)
         return mstate, SystemsState(oil_s, sstate.reverser, v_s, sstate.autostart, i_s, False,
@@ -190,7 +197,7 @@ class InstalledEngine:
         # autostart: the EEC's controls in place of the crew's while it runs a start
         a_s, a_o = sstate.autostart, None
         if a_s is not None and (c.autostart or sstate.out.autostart.state != "off"):
-            a_s, a_o = ast.step(s.autostart, a_s, self._auto_inputs(c, last), dt_s)
+            a_s, a_o = ast.step(s.autostart, a_s, self._auto_inputs(c, last, side), dt_s)
             cmd = cmd._replace(starter=a_o.starter, ignition=a_o.ignition, cutoff=a_o.cutoff)
         elif a_s is not None:
             a_o = sstate.out.autostart
@@ -205,8 +212,12 @@ class InstalledEngine:
         v_dt = sstate.valve_since_s + dt_s
         v_o = sstate.out.valve
         if cmd_open or v_o.valve_open_norm > 0.0 or sample:
-            v_s, v_o = sa.step_valve(s.start_air, sstate.valve, sa.ValveInputs(
-                cmd_open, duct_psig, pamb, last.n2_pct, fl.t2_degR), v_dt)
+            v_s = sstate.valve
+            if sstate.valve_since_s > 0.0:     # closed since its last step: it cooled
+                v_s, _ = sa.step_valve(s.start_air, v_s, sa.ValveInputs(
+                    False, duct_psig, pamb, last.n2_pct, fl.t2_degR), sstate.valve_since_s)
+            v_s, v_o = sa.step_valve(s.start_air, v_s, sa.ValveInputs(
+                cmd_open, duct_psig, pamb, last.n2_pct, fl.t2_degR), dt_s)
             v_dt = 0.0
         else:                  # closed and staying closed: the starter cools, seen at the bus
             v_s = sstate.valve
@@ -250,7 +261,7 @@ class InstalledEngine:
             i_s, indicated, alerts = ind.step(s.indications, sstate.indications,
                                               self._ind_inputs(o, oil_o, r_o,
                                                                v_o.valve_open_norm > 0.5,
-                                                               not side.on_ground, einp.fuel_on,
+                                                               not side.on_ground, not c.cutoff,
                                                                fault), since)
             since = 0.0
         else:

@@ -274,7 +274,8 @@ class Propulsion:
         """Alerts set and cleared, the autostart's messages, the starter's duty cycle."""
         if now.alerts != before.alerts:
             self._alert_events(t_s, i, before.alerts, now.alerts)
-        if now.autostart is not None and now.autostart.event:
+        if now.autostart is not None and now.autostart is not before.autostart \
+                and now.autostart.event:
             self.events.append((t_s, f"engine {i}: autostart: {now.autostart.event}"))
         if now.valve.duty_exceeded != before.valve.duty_exceeded:
             self.events.append((t_s, f"engine {i}: starter " + (

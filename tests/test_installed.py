@@ -101,3 +101,54 @@ def test_no_start_air_no_rotation(tmp_path):
 def test_a_reverser_command_outside_its_range_is_a_usage_error(tmp_path):
     res = cli("engine", "cf6-class", "--at", "0", "reverser=2", check=False)
     assert res.returncode == 2 and "reverser" in res.stderr and "Traceback" not in res.stderr
+
+
+def _fl350(model: str, autostart: bool, tank_at):
+    """One engine at FL350 M0.80 on `model`, its feed tank's contents tank_at(t); the events and
+    the last systems' outputs after 30 s."""
+    from plugin.interfaces import AircraftSide, Ambient, Controls
+    from plugin.propulsion import Propulsion
+    p = Propulsion(["cf6-class"], feed_tanks=[0], model=model, report=lambda *a: None)
+    amb = Ambient(3.458, 394.1, 0.8, 0.8 * 973.1)
+    side = AircraftSide(on_ground=False)
+    c = Controls(0.8, ignition=True, autostart=autostart)
+    p.start(amb, [c], [True], [10000.0], side=side)
+    dt, t = 1 / 60, 0.0
+    while t < 30.0:
+        p.step(t, dt, amb, [c], [tank_at(t)], side=side)
+        t += dt
+    return p
+
+
+def test_eng_fail_shows_when_the_tank_runs_dry_in_flight():
+    """The EICAS inhibits ENG FAIL with the fuel control switch at CUTOFF, not when the tank is
+    dry: fuel exhaustion is the classic case of the alert."""
+    p = _fl350("tf", False, lambda t: 0.0 if t >= 2.0 else 10000.0)
+    texts = [e for _, e in p.events]
+    assert "engine 0: ENG FAIL" in texts and p.systems[0].alerts.eng_fail
+    assert p.outs[0].phase == "windmill"
+
+
+@pytest.mark.parametrize("autostart", [False, True])
+def test_a_flameout_relights_with_fuel_back_autostart_armed_or_not(autostart):
+    """Autostart armed (the 747-400's normal setting) holds the fuel of an unlit engine on the
+    ground only: in flight the crew's fuel and ignition relight the windmilling engine."""
+    p = _fl350("tf", autostart, lambda t: 0.0 if 2.0 <= t < 4.0 else 10000.0)
+    assert p.outs[0].phase == "run" and not p.systems[0].alerts.eng_fail
+    assert not any("autostart" in e for _, e in p.events)     # nothing said in a loop
+
+
+def test_disarming_an_autostart_is_said_once():
+    from plugin.interfaces import AircraftSide, Ambient, Controls
+    from plugin.propulsion import Propulsion
+    p = Propulsion(["cf6-class"], feed_tanks=None, model="tf", report=lambda *a: None)
+    amb = Ambient(14.696, 518.67, 0.0, 0.0)
+    side = AircraftSide(on_ground=True, at_rest=True)
+    armed = Controls(0.0, starter=True, autostart=True)
+    p.start(amb, [armed._replace(starter=False)], [False], side=side)
+    dt, t = 1 / 60, 0.0
+    while t < 15.0:
+        p.step(t, dt, amb, [armed if t < 5.0 else armed._replace(autostart=False)], side=side)
+        t += dt
+    said = [e for _, e in p.events if "disarmed" in e]
+    assert said == ["engine 0: autostart: autostart stopped: disarmed"]

@@ -16,6 +16,7 @@ from ..propulsion import check_model_choice
 from ..interfaces import (AircraftSide, Controls, EngineInputs, engine_inputs, outputs,
                           with_command, with_lever)
 from ..systems import start_air
+from ..systems.reverser import load_reverser
 from ..units import T_SL_DEGR, P_SL_PSIA, degR_to_degC
 from .common import UsageError, Warnings, fmt, guarded
 
@@ -242,12 +243,19 @@ def run(args) -> int:
         raise UsageError(f"--init off: {model.p.name} has no low-speed data (lowspeed.toml): "
                          "an engine at rest needs its start, windmill and rundown regimes")
     events = parse_events(args.at)
+    has_reverser = load_reverser(systems_folder(args.engine)) is not None
     for ev in events:
         if ev.key == "offtake" and not model.capabilities.offtake:
             raise UsageError(f"--at {ev.time_s:g} offtake: {model.p.name} has no shaft power "
                              "offtake input (its accessory load is fixed)")
         if ev.key in SWITCHES and ev.value not in (0.0, 1.0):
             raise UsageError(f"--at {ev.time_s:g} {ev.key}={ev.value:g}: a switch is 0 or 1")
+        if ev.key == "reverser" and ev.value != 0.0 and not has_reverser:
+            raise UsageError(f"--at {ev.time_s:g} reverser={ev.value:g}: {model.p.name} has no "
+                             "thrust reverser (no reverser.toml)")
+        if ev.key == "autostart" and ev.value != 0.0 and not low_speed:
+            raise UsageError(f"--at {ev.time_s:g} autostart=1: {model.p.name} has no "
+                             "low-speed data (lowspeed.toml): no start to run")
         if ev.key == "reverser" and not 0.0 <= ev.value <= 1.0:
             raise UsageError(f"--at {ev.time_s:g} reverser={ev.value:g}: the reverser command "
                              "is 0 (stowed) to 1 (maximum reverse)")

@@ -9,8 +9,9 @@ Contract (fixed: plugin/installed.py calls exactly this):
     step(p, state, inp: AutostartInputs, dt_s) -> (AutostartState, AutostartOutputs)
 
 The sequence (state names as in AutostartOutputs.state):
-- off: the crew's controls pass through, except that an armed autostart holds the fuel of an
-  engine that is not lit off (the crew's RUN only enables it). Armed, a press of the starter switch starts attempt 1
+- off: the crew's controls pass through, except that on the ground an armed autostart holds the
+  fuel of an engine that is not lit (the crew's RUN only enables it); in flight the crew's fuel
+  passes through (a windmill relight). Armed, a press of the starter switch starts attempt 1
   (an engine already at idle goes straight to done: the sequence never cuts a running engine).
 - motoring: starter on, ignition off, fuel off. Fuel and ignition come at fuel_on_n2_pct, or at
   maximum motoring (N2 above min_fuel_n2_pct and rising slower than max_motoring_rate_pct_s), and
@@ -53,6 +54,7 @@ class AutostartInputs(NamedTuple):
     idle: bool                    # the engine reached idle (phase run)
     cutout_pct: float             # the starter's cut-out N2
     start_egt_limit_degR: float
+    in_flight: bool = False       # in flight the crew's fuel passes through (a relight)
 
 
 class AutostartOutputs(NamedTuple):
@@ -153,8 +155,8 @@ def step(p: AutostartParams, state: AutostartState, inp: AutostartInputs, dt_s: 
             event = ("autostart stopped: disarmed" if not inp.armed
                      else "autostart stopped: starter switch released")
         out = _crew(inp, OFF, 0, event)
-        if inp.armed and not inp.lit:        # armed: the EEC opens the fuel only in its sequence
-            out = out._replace(cutoff=True)
+        if inp.armed and not inp.lit and not inp.in_flight:
+            out = out._replace(cutoff=True)  # on the ground the EEC opens the fuel in its sequence
         return _IDLE_STATE, out
     if mode == DONE:
         return s, _crew(inp, DONE, s.attempt)
