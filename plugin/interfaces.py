@@ -184,6 +184,7 @@ class EngineOutputs(NamedTuple):
     thrust_core_lbf: float        # net thrust of the core stream (each stream less its ram drag)
     thrust_bypass_lbf: float      # of the fan stream, its nozzle clear (0 for a turbojet)
     w_bypass_lbm_s: float         # the fan stream's flow (what a thrust reverser turns)
+    w_core_lbm_s: float           # the core's inlet flow (customer bleed is a fraction of it)
     detail: object
 
 
@@ -191,7 +192,8 @@ def outputs(d) -> EngineOutputs:
     """The common record of a model's detail outputs."""
     return EngineOutputs(d.n1_pct, d.n2_pct, d.thrust_lbf, d.fuel_flow_pph, d.egt_degR,
                          d.p3_psia, d.phase, PHASE_CODES[d.phase], d.lit, d.starter_engaged,
-                         d.off_map, d.thrust_core_lbf, d.thrust_bypass_lbf, d.w_bypass_lbm_s, d)
+                         d.off_map, d.thrust_core_lbf, d.thrust_bypass_lbf, d.w_bypass_lbm_s,
+                         d.w_core_lbm_s, d)
 
 
 # ------------------------------------------------------------------------------ the contract

@@ -79,6 +79,7 @@ class Propulsion:
         self.duct_psig = 0.0
         self.side = AircraftSide()
         self._duct_side = None                      # the side the duct was last computed for
+        self._donor = _NO_DONOR                     # (engine, air lbm/s) bled for the starters
         self._duct_age_s = 0.0
         self.feed_tanks = None if feed_tanks is None else list(feed_tanks)
         self.tanks = sorted(set(feed_tanks)) if feed_tanks is not None else []
@@ -214,11 +215,14 @@ class Propulsion:
         n = self.n
         bleed = side.engine_bleed if side.engine_bleed is not None else (True,) * n
         outs = self.outs
-        return start_air.duct_pressure_psig(self.duct_data, start_air.DuctInputs(
+        psig, source, w_lbm_s = start_air.duct_supply(self.duct_data, start_air.DuctInputs(
             amb.pamb_psia, side.apu_bleed, side.ground_air, side.at_rest and side.on_ground,
             tuple(bleed), tuple(o.p3_psia for o in outs),
             tuple(o.lit and o.phase == "run" for o in outs),
             sum(s.valve.valve_open_norm for s in self.systems)))
+        # a donor engine that sets the duct gives the starters' air: customer bleed from it
+        self._donor = (source, w_lbm_s) if source >= 0 and w_lbm_s > 0.0 else _NO_DONOR
+        return psig
 
     def step(self, t_s: float, dt_s: float, amb: Ambient, controls: list[Controls],
              tank_lbm: list[float] | None = None,
@@ -248,7 +252,11 @@ class Propulsion:
                                          + ("empty: no fuel reaches the engine" if not fuel[i]
                                             else "has fuel again")))
             c = controls[i]
-            inp = self._inputs(i, m, fcs[i], c, fuel[i])
+            if self._donor[0] == i:                     # it supplies a cross-bleed start
+                loads = Loads(bleed_frac=self._donor[1] / max(self.outs[i].w_core_lbm_s, 1.0))
+                inp = self._inputs(i, m, fcs[i], c, fuel[i], loads)
+            else:
+                inp = self._inputs(i, m, fcs[i], c, fuel[i])
             before = self.systems[i]
             self.states[i], self.sys_states[i], o, sysout, self.inputs[i] = \
                 self.installed[i].step(m, self.states[i], self.sys_states[i], inp, c,
@@ -357,6 +365,7 @@ ALERT_TEXT = {"eng_fail": "ENG FAIL", "oil_pressure_low": "OIL PRESSURE LOW",
               "starter_cutout": "STARTER CUTOUT", "egt_exceedance": "EGT EXCEEDANCE",
               "autostart_fault": "AUTOSTART FAULT"}
 
+_NO_DONOR = (-1, 0.0)
 _SUPPLIED = Supply()
 _DRY = Supply(fuel=False)
 

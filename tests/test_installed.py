@@ -152,3 +152,27 @@ def test_disarming_an_autostart_is_said_once():
         t += dt
     said = [e for _, e in p.events if "disarmed" in e]
     assert said == ["engine 0: autostart: autostart stopped: disarmed"]
+
+
+def test_a_cross_bleed_donor_gives_the_starters_air_from_its_compressor():
+    """APU off, engine 1 running at throttle 0.45, engine 0 started from its bleed: the donor
+    runs hotter while the start draws on it (customer bleed), and not without the start."""
+    from plugin.interfaces import AircraftSide, Ambient, Controls
+    from plugin.propulsion import Propulsion
+
+    def donor_egt(starting: bool) -> float:
+        p = Propulsion(["cf6-class", "cf6-class"], feed_tanks=None, model="tf",
+                       report=lambda *a: None)
+        amb = Ambient(14.696, 518.67, 0.0, 0.0)
+        side = AircraftSide(on_ground=True, at_rest=True, apu_bleed=False)
+        cold = Controls(0.0, cutoff=True)
+        donor = Controls(0.45)
+        p.start(amb, [cold, Controls(0.0)], [False, True], side=side)
+        dt, t = 1 / 60, 0.0
+        while t < 40.0:
+            p.step(t, dt, amb, [cold._replace(starter=starting and t >= 20.0), donor], side=side)
+            t += dt
+        assert (p.outs[0].n2_pct > 15.0) == starting        # the duct turned engine 0
+        return p.outs[1].egt_degR
+
+    assert donor_egt(True) > donor_egt(False) + 5.0

@@ -192,6 +192,11 @@ class TurbofanOutputs(NamedTuple):
         """The fan stream's flow (what a thrust reverser turns)."""
         return self.w_bypass_exit_lbm_s
 
+    @property
+    def w_core_lbm_s(self) -> float:
+        """The core's inlet flow (W21)."""
+        return self.w2_lbm_s / (1.0 + self.bpr) if self.bpr == self.bpr else 0.0
+
 
 class _Eval(NamedTuple):
     err: tuple

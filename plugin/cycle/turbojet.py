@@ -188,6 +188,10 @@ class GexxOutputs(NamedTuple):
     thrust_bypass_lbf = 0.0      # no fan stream (a thrust reverser has nothing to turn)
     w_bypass_lbm_s = 0.0
 
+    @property
+    def w_core_lbm_s(self) -> float:
+        return self.w2_lbm_s
+
 
 class GexxEngine:
     """GEXX engine model: immutable parameters, explicit state."""

@@ -162,9 +162,15 @@ def _delivered_psig(p0_psig: float, capacity_lbm_s: float, k_lbm_s_psi: float) -
 def duct_pressure_psig(p: StartAirParams, inp: DuctInputs) -> float:
     """The start-air duct's pressure: the strongest of the open sources under the starters'
     demand (check valves), 0 with none."""
+    return duct_supply(p, inp)[0]
+
+
+def duct_supply(p: StartAirParams, inp: DuctInputs) -> tuple[float, int, float]:
+    """(duct pressure psig, the source that sets it: the index of the donor engine, or -1 for
+    the APU, the cart or none, the starters' air flow lbm/s drawn from it)."""
     pamb = inp.pamb_psia
     k = inp.starter_demand * p.starter.flow_ref_lbm_s / p.starter.ref_psig
-    best = 0.0
+    best, source = 0.0, -1
     apu = p.apu
     if inp.apu_bleed and pamb >= apu.min_pamb_psia:
         p0 = apu.pressure_sl_psig - apu.psig_per_psia * (apu.ref_pamb_psia - pamb)
@@ -173,11 +179,14 @@ def duct_pressure_psig(p: StartAirParams, inp: DuctInputs) -> float:
         cart = p.ground_cart
         best = max(best, _delivered_psig(cart.pressure_psig, cart.flow_capacity_lbm_s, k))
     xb = p.cross_bleed
-    for bleed, p3, running in zip(inp.donor_bleed, inp.donor_p3_psia, inp.donor_running):
+    for i, (bleed, p3, running) in enumerate(zip(inp.donor_bleed, inp.donor_p3_psia,
+                                                 inp.donor_running)):
         if bleed and running and p3 > pamb:
             pu = _delivered_psig(xb.port_frac * (p3 - pamb), xb.capacity_lbm_s_per_psia * p3, k)
-            best = max(best, min(xb.regulated_psig, pu))   # the regulating valve
-    return best
+            pu = min(xb.regulated_psig, pu)                # the regulating valve
+            if pu > best:
+                best, source = pu, i
+    return best, source, k * best
 
 
 # ------------------------------------------------------------------------- valve and starter

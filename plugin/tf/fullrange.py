@@ -82,4 +82,4 @@ class TFAdapter(TurbofanAdapter):
         return TFOutputs(inp.command.lever, phase, n1, n2, 100.0 * n1 / p.n1_design_rpm,
                          100.0 * n2 / p.n2_design_rpm, n1dot, n2dot, wf_pph, r.p3, r.t45,
                          f_core, f_byp, f_core + f_byp, math.nan, off_map, engaged, lit,
-                         r.p3 / inp.flight.p2_psia, r.w13)
+                         r.p3 / inp.flight.p2_psia, r.w13, r.w21)

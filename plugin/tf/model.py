@@ -183,6 +183,7 @@ class TFOutputs(NamedTuple):
     lit: bool = True
     opr: float = math.nan           # P3 / P2
     w_bypass_lbm_s: float = 0.0     # the fan stream's flow (what a thrust reverser turns)
+    w_core_lbm_s: float = 0.0       # the core's inlet flow (customer bleed is a fraction of it)
 
     @property
     def egt_degR(self) -> float:
@@ -473,7 +474,7 @@ class TFEngine:
             inp.command.lever, "run", n1c * rth * p.n1_design_rpm / 100.0,
             n2c * rth * p.n2_design_rpm / 100.0, n1c * rth, n2c * rth, n1dot, n2dot, wf, p3,
             (b2[I_EGT] + degt) * th, f_core, f_byp, f_core + f_byp, tmc * th, False, False, True,
-            p3 / fl.p2_psia, w2c * de / rth * (1.0 - cf))
+            p3 / fl.p2_psia, w2c * de / rth * (1.0 - cf), w2c * de / rth * cf)
 
 
 def _pad(nodes, names):
