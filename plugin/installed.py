@@ -16,13 +16,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
-from .interfaces import (AircraftSide, Controls, EngineInputs, EngineOutputs, NEW, Supply,
-                         outputs)
+from .atmosphere import engine_face
+from .interfaces import (AircraftSide, Controls, EngineInputs, EngineOutputs, Supply,
+                         engine_inputs, outputs)
 from .systems import autostart as ast
 from .systems import indications as ind
 from .systems import oil as oilm
 from .systems import reverser as rev
 from .systems import start_air as sa
+from .units import P_SL_PSIA, T_SL_DEGR
 
 THROTTLE_IDLE_NORM = 0.02     # the forward lever counts as at idle below this (reverser interlock)
 STARTING_PHASES = ("crank", "lightoff", "start")
@@ -78,10 +80,8 @@ def load_systems(folder: Path, model) -> Systems:
 
 def _rated_thrust(model) -> float:
     """The model's take-off thrust at sea level static, standard day (throttle 1)."""
-    from .atmosphere import engine_face
-    from .interfaces import engine_inputs
-    p2, t2 = engine_face(14.696, 518.67, 0.0, model.p.inlet_recovery)
-    _, d = model.initial_state(engine_inputs(model.lever_from_throttle(1.0), p2, t2, 14.696))
+    p2, t2 = engine_face(P_SL_PSIA, T_SL_DEGR, 0.0, model.p.inlet_recovery)
+    _, d = model.initial_state(engine_inputs(model.lever_from_throttle(1.0), p2, t2, P_SL_PSIA))
     return max(d.thrust_lbf, 1.0)
 
 
@@ -175,18 +175,25 @@ class InstalledEngine:
             return mstate, SystemsState(sstate.oil, sstate.reverser, sstate.valve,
                                         sstate.autostart, sstate.indications, False, out, since,
                                         v_dt), o, out, inp
-        s = self.s
         fl = inp.flight
-        v_s, v_o = sa.step_valve(s.start_air, sstate.valve, sa.ValveInputs(
+        v_s, v_o = sa.step_valve(self.s.start_air, sstate.valve, sa.ValveInputs(
             False, duct_psig, fl.pamb_psia, o.n2_pct, fl.t2_degR), v_dt)
-        oil_s, oil_o = oilm.step(s.oil, sstate.oil, self._oil_inputs(o, inp), since)
-        a_o = out.autostart
-        i_s, indicated, alerts = ind.step(s.indications, sstate.indications, self._ind_inputs(
-            o, oil_o, out.reverser, False, not side.on_ground, not c.cutoff,
-            a_o is not None and a_o.fault), since)
-        out = InstalledOutputs(oil_o, out.reverser, v_o, a_o, indicated, alerts)
+        oil_s, oil_o, i_s, indicated, alerts = self._sample(
+            sstate, o, inp, out.reverser, out.autostart, False, side, c, since)
+        out = InstalledOutputs(oil_o, out.reverser, v_o, out.autostart, indicated, alerts)
         return mstate, SystemsState(oil_s, sstate.reverser, v_s, sstate.autostart, i_s, False,
                                     out, 0.0, 0.0), o, out, inp
+
+    def _sample(self, sstate: SystemsState, o: EngineOutputs, inp: EngineInputs, r_o, a_o,
+                valve_open: bool, side: AircraftSide, c: Controls, since_s: float):
+        """The data bus's sample: the oil system and the sensors over the time since the last
+        one. (oil state, oil outputs, sensor state, Indicated, Alerts)"""
+        s = self.s
+        oil_s, oil_o = oilm.step(s.oil, sstate.oil, self._oil_inputs(o, inp), since_s)
+        i_s, indicated, alerts = ind.step(s.indications, sstate.indications, self._ind_inputs(
+            o, oil_o, r_o, valve_open, not side.on_ground, not c.cutoff,
+            a_o is not None and a_o.fault), since_s)
+        return oil_s, oil_o, i_s, indicated, alerts
 
     def _step(self, model, mstate, sstate: SystemsState, inp: EngineInputs, c: Controls,
               last: EngineOutputs, side: AircraftSide, duct_psig: float, dt_s: float):
@@ -256,13 +263,8 @@ class InstalledEngine:
                 s.reverser, r_o, o.thrust_core_lbf, o.thrust_bypass_lbf, o.w_bypass_lbm_s,
                 fl.v0_ft_s))
         if sample:
-            oil_s, oil_o = oilm.step(s.oil, sstate.oil, self._oil_inputs(o, einp), since)
-            fault = a_o.fault if a_o is not None else False
-            i_s, indicated, alerts = ind.step(s.indications, sstate.indications,
-                                              self._ind_inputs(o, oil_o, r_o,
-                                                               v_o.valve_open_norm > 0.5,
-                                                               not side.on_ground, not c.cutoff,
-                                                               fault), since)
+            oil_s, oil_o, i_s, indicated, alerts = self._sample(
+                sstate, o, einp, r_o, a_o, v_o.valve_open_norm > 0.5, side, c, since)
             since = 0.0
         else:
             last_out = sstate.out
@@ -284,7 +286,3 @@ def alert_changes(before, after) -> list[tuple[str, bool]]:
     if before == after:
         return []
     return [(n, a) for n, b, a in zip(ALERT_NAMES, before, after) if a != b]
-
-
-__all__ = ["InstalledEngine", "InstalledOutputs", "Systems", "SystemsState", "load_systems",
-           "alert_changes", "ALERT_NAMES", "NEW"]

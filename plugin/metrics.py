@@ -70,3 +70,11 @@ class SlamLog(Sink):
                 lines.append(f"  engine {i} {'acceleration' if up else 'deceleration'} at "
                              f"{t0:.2f} s: " + ", ".join(words))
         return lines
+
+
+def lag_time_constant_s(t: list[float], truth: list[float], shown: list[float]) -> float:
+    """The time constant of a sensor from a transient it followed: the area between the truth
+    and what the sensor shows, over the truth's change (exact for a first-order lag settled at
+    both ends, whatever the truth's path)."""
+    area = sum((truth[k] - shown[k]) * (t[k] - t[k - 1]) for k in range(1, len(t)))
+    return area / (truth[-1] - truth[0])

@@ -27,6 +27,7 @@ from .installed import InstalledEngine, alert_changes, load_systems
 from .interfaces import (AircraftSide, Ambient, Controls, EngineCommand, EngineInputs,
                          EngineOutputs, FlightCondition, Loads, Supply, outputs)
 from .systems import start_air
+from .systems.indications import alert_text
 
 MODELS = ("aerothermo", "tf")
 MODEL_CODES = {"aerothermo": 0, "tf": 1}    # propulsion/engine[i]/model (docs/ICD.md)
@@ -292,7 +293,7 @@ class Propulsion:
 
     def _alert_events(self, t_s: float, i: int, before, after) -> None:
         for name, on in alert_changes(before, after):
-            text = ALERT_TEXT.get(name, name.upper())
+            text = alert_text(name)
             self.events.append((t_s, f"engine {i}: {text}" + ("" if on else " cleared")))
 
     def watch(self, t_s: float, engine_cost_s: float, dt_s: float) -> None:
@@ -357,13 +358,6 @@ def check_model_choice(model: str, budget_ms: float | None) -> None:
     if model != "auto" and budget_ms is not None:
         raise ValueError("--budget-ms goes with --model auto only")
 
-
-# the EICAS message of each alert (747-400 style; docs/ICD.md)
-ALERT_TEXT = {"eng_fail": "ENG FAIL", "oil_pressure_low": "OIL PRESSURE LOW",
-              "oil_temperature": "OIL TEMPERATURE", "oil_filter_bypass": "OIL FILTER BYPASS",
-              "reverser_unlocked": "REVERSER UNLOCKED", "reverser_deployed": "REVERSER DEPLOYED",
-              "starter_cutout": "STARTER CUTOUT", "egt_exceedance": "EGT EXCEEDANCE",
-              "autostart_fault": "AUTOSTART FAULT"}
 
 _NO_DONOR = (-1, 0.0)
 _SUPPLIED = Supply()

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from .interfaces import PHASES, Sink
-from .systems.indications import Alerts
+from .systems.indications import Alerts, alert_text
 
 
 def _degC(t_degR: float) -> float:
@@ -87,9 +87,7 @@ def engine_states(o, systems) -> tuple:
 
 
 # ------------------------------------------------------------------------------ the look
-def alert_label(name: str) -> str:
-    """An alert's message as the events spell it: oil_pressure_low -> OIL PRESSURE LOW."""
-    return name.replace("_", " ").upper()
+alert_label = alert_text     # an alert's lane is labelled as its events spell it
 
 
 AMBER, RED, GREEN = (255, 176, 0), (230, 30, 30), (40, 200, 60)

@@ -20,6 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from plugin.__main__ import main  # noqa: E402
+from plugin.metrics import lag_time_constant_s  # noqa: E402
 
 RATED_LBF = 57_900.0
 TMP = Path(tempfile.mkdtemp(prefix="systems_report_"))
@@ -62,12 +63,10 @@ def check(name: str, value: str, target: str, ok: bool, where: str = "") -> None
 
 
 def lag_s(rows, true_key: str, ind_key: str, t0: float) -> float:
-    """A sensor's time constant from a transient: the area between the truth and the
-    indication after t0 over the change of the truth (exact for a first-order lag)."""
+    """A sensor's time constant from the transient after t0 (plugin.metrics)."""
     sel = [r for r in rows if f(r, "time_s") >= t0]
-    area = sum((f(b, true_key) - f(b, ind_key)) * (f(b, "time_s") - f(a, "time_s"))
-               for a, b in zip(sel, sel[1:]))
-    return area / (f(sel[-1], true_key) - f(sel[0], true_key))
+    return lag_time_constant_s([f(r, "time_s") for r in sel], [f(r, true_key) for r in sel],
+                               [f(r, ind_key) for r in sel])
 
 
 ENG = ("engine", "cf6-class")

@@ -20,13 +20,10 @@ def col(rows, k):
 
 
 def lag_s(rows, true_k, ind_k, t0):
-    """A first-order sensor's time constant: the area between truth and indication after a
-    transient, over the truth's change."""
+    """A sensor's time constant from the transient after t0 (plugin.metrics)."""
+    from plugin.metrics import lag_time_constant_s
     sel = [r for r in rows if float(r["time_s"]) >= t0]
-    t = col(sel, "time_s")
-    a, b = col(sel, true_k), col(sel, ind_k)
-    area = sum((a[k] - b[k]) * (t[k] - t[k - 1]) for k in range(1, len(t)))
-    return area / (a[-1] - a[0])
+    return lag_time_constant_s(col(sel, "time_s"), col(sel, true_k), col(sel, ind_k))
 
 
 @pytest.fixture(scope="module")

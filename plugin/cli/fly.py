@@ -17,6 +17,7 @@ from ..interfaces import Sink
 from ..metrics import SlamLog
 from ..paths import logs_dir
 from ..propulsion import check_model_choice
+from ..systems.indications import alert_text
 from ..units import degR_to_degC
 from .common import UsageError, Warnings, fmt, guarded
 
@@ -234,7 +235,7 @@ def summary(flight, slams: SlamLog, interrupted: bool) -> list[str]:
                  f"fuel {fuel:.0f} lb")
     for i, o in enumerate(flight.prop.outs):
         s = flight.prop.systems[i]
-        alerts = [n.replace("_", " ").upper() for n, on in zip(s.alerts._fields, s.alerts) if on]
+        alerts = [alert_text(n) for n, on in zip(s.alerts._fields, s.alerts) if on]
         lines.append(f"  engine {i}: {o.phase} N1 {o.n1_pct:.1f} % N2 {o.n2_pct:.1f} % EGT "
                      f"{degR_to_degC(o.egt_degR):.0f} C, thrust {o.thrust_lbf:.0f} lbf, fuel used "
                      f"{flight.prop.burned_lbm[i]:.0f} lb; oil {s.oil.pressure_psid:.0f} psi "

@@ -73,6 +73,11 @@ class Alerts(NamedTuple):
     autostart_fault: bool
 
 
+def alert_text(name: str) -> str:
+    """An alert's EICAS message (747-400 style): oil_pressure_low -> OIL PRESSURE LOW."""
+    return name.replace("_", " ").upper()
+
+
 # ------------------------------------------------------------------------------------ data
 @dataclass(frozen=True, slots=True)
 class SensorLags:
