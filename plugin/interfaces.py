@@ -10,6 +10,7 @@ turns it into the one common record the hosts use (bridge, recording, CSV, summa
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple, Protocol, runtime_checkable
 
 # ------------------------------------------------------------------------------ phase codes
@@ -36,6 +37,8 @@ class Controls(NamedTuple):
     ignition: bool = False
     reverser_cmd_norm: float = 0.0
     autostart: bool = False
+    fire_handle: bool = False     # pulled: fuel and bleed shut off, the bottles armed
+    fire_bottles: int = 0         # bottles discharged into this engine's nacelle (0, 1, 2)
 
 
 class AircraftSide(NamedTuple):
@@ -116,8 +119,77 @@ class Sensed(NamedTuple):
     egt_degR: float | None = None
 
 
+class Faults(NamedTuple):
+    """What malfunctions do to an engine model beyond its components' health and its control's
+    sensors; neutral by default (plugin/malfunctions.py builds it; the models read it and never
+    learn where it came from)."""
+    fuel_scale: float = 1.0          # metered fuel / what the EEC commands (rollback < 1,
+                                     # fluctuation about 1): the metering valve's error
+    fuel_max_pph: float = math.inf   # what the engine-driven pump can deliver (pump failure)
+    blowout: bool = False            # the burner cannot hold a flame while this lasts (flameout)
+    igniters_failed: bool = False    # no spark: no light-off whatever the ignition switch says
+    start_fuel_scale: float = 1.0    # the start schedule's Wf/P3 relative to nominal (hot start
+                                     # rich > 1, hung start lean < 1)
+    lp_drag_lbf_ft: float = 0.0      # extra friction torque on the LP / HP shaft (seizure,
+    hp_drag_lbf_ft: float = 0.0      # bearing distress), at any speed above breakaway
+    n1_control_lost: bool = False    # the EEC's N1 governor lost: alternate mode, governing N2
+                                     # on the lever's schedule (its limiters stay)
+
+
+class SensorFaults(NamedTuple):
+    """Failure mode of each cockpit/EEC sensor chain: MAVLink FAILURE_TYPE numbers (0 ok, 1 off,
+    2 stuck, 3 garbage, 4 wrong, 5 slow, 6 delayed, 7 intermittent)."""
+    n1: int = 0
+    n2: int = 0
+    egt: int = 0
+    fuel_flow: int = 0
+    oil_pressure: int = 0
+    oil_temperature: int = 0
+    oil_quantity: int = 0
+    vibration: int = 0
+
+
+class SystemFaults(NamedTuple):
+    """What malfunctions do to the systems around an engine; neutral by default."""
+    oil_leak_qt_per_min: float = 0.0
+    oil_pump_health: float = 1.0       # 1 new, 0 no delivery
+    oil_filter_clog: float = 0.0       # 0 clean, 1 blocked
+    bearing_heat_btu_s: float = 0.0    # extra heat into the oil from a distressed bearing
+    chip: bool = False                 # debris on the magnetic chip detector
+    imbalance_n1: float = 0.0          # added rotor imbalance, vibration units at 100 % speed
+    imbalance_n2: float = 0.0
+    reverser_fails_deploy: bool = False
+    reverser_fails_stow: bool = False
+    reverser_unlock: bool = False      # locks released without command (uncommanded deploy)
+    start_valve_stuck_open: bool = False
+    fire_intensity: float = 0.0        # nacelle fire, 0 none .. 1 the worst the catalogue offers
+    fire_loops_failed: int = 0         # detector loops faulted: 1 fault message, 2 false warning
+    fuel_leak_pph: float = 0.0         # lost from the feed tank (not seen by the flowmeter)
+    starter_failed: bool = False       # the air-turbine starter gives no torque
+    sensors: SensorFaults = SensorFaults()
+
+
 NEW = Health()
 TRUE_SENSORS = Sensed()
+NO_FAULTS = Faults()
+NO_SENSOR_FAULTS = SensorFaults()
+NO_SYSTEM_FAULTS = SystemFaults()
+
+
+class EngineEffects(NamedTuple):
+    """What the active malfunctions do to one engine in a frame (plugin/malfunctions.py)."""
+    health: Health = NEW
+    faults: Faults = NO_FAULTS
+    systems: SystemFaults = NO_SYSTEM_FAULTS
+    egt_add_degR: float = 0.0     # pooled fuel burning behind the turbine (at the EGT probes)
+
+    @property
+    def acts_on_model(self) -> bool:
+        """The engine model must carry it (a TF engine is moved to its aerothermo model)."""
+        return self.health is not NEW or self.faults is not NO_FAULTS
+
+
+NO_EFFECTS = EngineEffects()
 
 
 class EngineInputs(NamedTuple):
@@ -128,6 +200,7 @@ class EngineInputs(NamedTuple):
     supply: Supply = Supply()
     health: Health = NEW
     sensed: Sensed = TRUE_SENSORS
+    faults: Faults = NO_FAULTS
 
     def describe(self) -> str:
         """The condition in words, for messages."""
@@ -146,11 +219,12 @@ def engine_inputs(lever: float, p2_psia: float, t2_degR: float, pamb_psia: float
                   offtake_hp: float = 0.0, starter: bool = False, ignition: bool = False,
                   cutoff: bool = False, start_air_psia: float | None = None,
                   fuel: bool = True, health: Health = NEW,
-                  sensed: Sensed = TRUE_SENSORS) -> EngineInputs:
+                  sensed: Sensed = TRUE_SENSORS, faults: Faults = NO_FAULTS) -> EngineInputs:
     """EngineInputs from flat keywords (tests, the engine command line, generators)."""
     return EngineInputs(FlightCondition(p2_psia, t2_degR, pamb_psia, v0_ft_s, mach),
                         EngineCommand(lever, starter, ignition, cutoff),
-                        Loads(bleed_frac, offtake_hp), Supply(fuel, start_air_psia), health, sensed)
+                        Loads(bleed_frac, offtake_hp), Supply(fuel, start_air_psia), health, sensed,
+                        faults)
 
 
 def with_lever(inp: EngineInputs, lever: float) -> EngineInputs:

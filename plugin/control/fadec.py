@@ -10,19 +10,38 @@ schedules, and the fuel flow inside its limits.
 
 The EEC reads N1, N2, P3, T2 and EGT through the inputs' Sensed record (a number there replaces
 the true value: a failed or biased sensor). Steady states are solved with true sensors.
+
+Alternate mode (the inputs' Faults.n1_control_lost: the N1 signal or governor lost): the N1
+demand loop is replaced by an N2 governor on the corrected N2 that goes with the lever's corrected
+N1 demand on the engine's steady operating line at the flight Mach number (control.toml alt_mach,
+alt_n1c_pct, alt_n2c_pct: the line moves with the fan's working line, about 3 % of corrected N2
+between sea-level static and M0.8, worth some 30 % of cruise thrust); the limiters (N1 max, N2 max,
+EGT), the idle governor and the schedules stay.
 """
 
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from dataclasses import dataclass
 
 from ..config import Section, load, num, nums
-from ..interfaces import TRUE_SENSORS
+from ..interfaces import NO_FAULTS, TRUE_SENSORS
 from ..tables import fct
 from ..units import T_SL_DEGR
 
 LOOPS = ("n1", "n2min", "n1max", "n2max", "egt", "decel", "wfmin", "accel", "wfmax")
+
+
+def _where(xs: tuple[float, ...], x: float) -> tuple[int, float]:
+    """Interval index and fraction of x on the increasing axis xs, clamped to its ends (a
+    one-point axis: 0, 0)."""
+    if x <= xs[0] or len(xs) == 1:
+        return 0, 0.0
+    if x >= xs[-1]:
+        return len(xs) - 2, 1.0
+    i = bisect_right(xs, x) - 1
+    return i, (x - xs[i]) / (xs[i + 1] - xs[i])
 
 
 @dataclass(frozen=True, slots=True)
@@ -42,6 +61,11 @@ class TurbofanControl:
     ru_decel: tuple[float, ...] = nums("ru_accel", lo=0, hi=1000)
     wf_min_pph: float = num(0, 1e6)
     wf_max_pph: float = num(0, 1e6)
+    # alternate mode: corrected N2 (%) against corrected N1 (%) on the steady operating line,
+    # one line per Mach number (alt_n2c_pct flattened Mach-major)
+    alt_mach: tuple[float, ...] = nums(min_len=1, increasing=True, lo=0, hi=2)
+    alt_n1c_pct: tuple[float, ...] = nums(min_len=2, increasing=True, lo=0, hi=150)
+    alt_n2c_pct: tuple[float, ...] = nums(min_len=2, lo=0, hi=150)
     # limiter set points: the red lines of engine.toml [limits], filled in by the engine loader
     n1_max_pct: float = 0.0
     n2_max_pct: float = 0.0
@@ -54,11 +78,37 @@ class TurbofanControl:
             raise s.fail("ru_decel", "must lie below ru_accel at every point")
         if c.wf_min_pph >= c.wf_max_pph:
             raise s.fail("wf_min_pph", "must be below wf_max_pph")
+        n = len(c.alt_n1c_pct)
+        if len(c.alt_n2c_pct) != len(c.alt_mach) * n:
+            raise s.fail("alt_n2c_pct", f"expected {len(c.alt_mach) * n} values (one line of "
+                         f"{n} per alt_mach), got {len(c.alt_n2c_pct)}")
+        for i, m in enumerate(c.alt_mach):
+            line = c.alt_n2c_pct[i * n:(i + 1) * n]
+            if any(b < a for a, b in zip(line, line[1:])) or line[-1] <= line[0]:
+                raise s.fail("alt_n2c_pct", f"the line at Mach {m:g} must rise with N1 (never "
+                             "fall)")
         return c
 
     def n1_demand_rpm(self, lever: float, t2_degR: float, n1_design_rpm: float) -> float:
         n1c = self.n1c_idle_pct + lever * (self.n1c_max_pct - self.n1c_idle_pct)
         return n1c / 100.0 * n1_design_rpm * math.sqrt(t2_degR / T_SL_DEGR)
+
+    def n2_alt_demand_rpm(self, lever: float, t2_degR: float, mach: float,
+                          n2_design_rpm: float) -> float:
+        """Alternate mode's N2 demand: the corrected N2 of the operating line at the lever's
+        corrected N1 demand and the flight Mach number (bilinear, clamped to the table)."""
+        n1c = self.n1c_idle_pct + lever * (self.n1c_max_pct - self.n1c_idle_pct)
+        i, f = _where(self.alt_n1c_pct, n1c)
+        j, g = _where(self.alt_mach, mach)
+        n, ys = len(self.alt_n1c_pct), self.alt_n2c_pct
+
+        def on_line(k: int) -> float:
+            a = ys[k * n + i]
+            return a + f * (ys[k * n + i + 1] - a) if f else a
+        n2c = on_line(j)
+        if g:
+            n2c += g * (on_line(j + 1) - n2c)
+        return n2c / 100.0 * n2_design_rpm * math.sqrt(t2_degR / T_SL_DEGR)
 
     def _errors(self, lever, t2_degR, n1, n2, egt_degR, n1d, n2d):
         """Proportional errors of every loop (positive: the loop wants more fuel)."""
@@ -71,7 +121,8 @@ class TurbofanControl:
 
     def step(self, inp, dt_s, n1, n2, n1dot, n2dot, p3_psia, egt_degR, ru, n1d, n2d):
         """Fuel flow (pph) and ratio units after one control step, from the true speeds, P3 and
-        EGT or, where inp.sensed has a reading, from that."""
+        EGT or, where inp.sensed has a reading, from that; in alternate mode (inp.faults'
+        n1_control_lost) governing N2 on the lever's operating-line N2 instead of N1."""
         t2 = inp.flight.t2_degR
         sn = inp.sensed
         if sn is not TRUE_SENSORS:
@@ -89,7 +140,13 @@ class TurbofanControl:
                                                               egt_degR, n1d, n2d)
         d1 = self.tau_n1_s * n1dot / n1d
         d2 = self.tau_n2_s * n2dot / n2d
-        r = min(self.k_n1_per_s * (e_n1 - d1), self.k_n1_per_s * (e_n1max - d1),
+        fa = inp.faults
+        if fa is not NO_FAULTS and fa.n1_control_lost:       # alternate mode: N2 governs
+            gov = self.k_n2_per_s * ((self.n2_alt_demand_rpm(
+                inp.command.lever, t2, inp.flight.mach, n2d) - n2) / n2d - d2)
+        else:
+            gov = self.k_n1_per_s * (e_n1 - d1)
+        r = min(gov, self.k_n1_per_s * (e_n1max - d1),
                 self.k_n2_per_s * (e_n2max - d2), self.k_egt_per_s * e_egt)
         r = max(r, self.k_n2_per_s * (e_n2min - d2))
         ru = ru * math.exp(r * dt_s)          # exact for a constant request: rate-independent

@@ -1,7 +1,9 @@
 """GEXX fuel control CNTRL (AIR4548B Appendix A): speed demand from PLA, pressure-ratio demand,
 rate-limited fuel flow and nozzle area, nominal VSV schedule (errata #11 on the A8 error sign).
 
-The control reads the speed, T2 and P3 through the inputs' Sensed record (``measured``)."""
+The control reads the speed, T2 and P3 through the inputs' Sensed record (``measured``). It
+governs the one spool's speed: a lost N1 governor (Faults.n1_control_lost, the turbofan EEC's
+alternate mode) has no meaning here and is ignored."""
 
 from __future__ import annotations
 

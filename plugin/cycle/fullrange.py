@@ -8,6 +8,13 @@ ground-idle steady state. Both share the physical states that cross the hand-ove
 burner metal temperature, fuel flow. Every change of regime, phase, flame and starter engagement is
 decided by one function, ``phases.transitions``; the outputs the cockpit sees (thrust, EGT) are
 blended across a hand-over so that nothing jumps.
+
+Malfunctions (the inputs' Faults record) act in both regimes: the fuel delivered is the control's
+or the start schedule's command times ``fuel_scale``, capped at ``fuel_max_pph`` (the controls keep
+their own command: a metering error they cannot see); ``start_fuel_scale`` multiplies the start
+schedule's Wf/P3; the shaft drags add to the friction torques; flame and spark are the
+transitions'. A running engine with faults whose step cannot be balanced (a seizing spool far
+below the full model's maps) goes down to the low-speed regime.
 """
 
 from __future__ import annotations
@@ -18,7 +25,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from ..config import load, num, nums, open_section
-from ..interfaces import EngineInputs, engine_inputs, with_lever
+from ..interfaces import NO_FAULTS, EngineInputs, engine_inputs, with_lever
 from ..tables import fct
 from ..units import (BTU_S_PER_HP, G_LBM_FT_PER_LBF_S2, J_FT_LBF_PER_BTU, P_SL_PSIA, S_PER_H,
                      T_SL_DEGR, degC_to_degR)
@@ -30,6 +37,7 @@ from .turbojet import GexxOutputs
 
 START_AIR_MAX_PSIA = 200.0       # start-air duct pressures accepted (clamped outside)
 RETRY_HANDUP_S = 2.0             # a failed hand-up to the full model is tried again after this
+N1_MIN_FRAC_OF_IDLE = 0.5        # the full model runs with N1 at least this fraction of ground idle
 
 
 # ------------------------------------------------------------------------------------ data
@@ -170,12 +178,20 @@ class FullRangeEngine:
         self.load_factor = adapter.flow_factor(full)
         self.low_params, self.anchor = adapter.anchor(full, data, adapter.mass_factor(full))
         self.n1_design_rpm, self.n2_design_rpm = adapter.design_speeds(full)
-        self._limits = PhaseLimits(data.burner, data.starter.cutout_pct, self.n2_design_rpm)
+        # the full model's fan maps need a turning fan: below N1_MIN_FRAC_OF_IDLE of ground idle
+        # N1 (a seized LP spool) the engine stays in, or goes down to, the low-speed regime
+        n1_min = N1_MIN_FRAC_OF_IDLE * self.anchor["n1_idle_rpm"] if self.low_params.turbofan \
+            else 0.0
+        self._limits = PhaseLimits(data.burner, data.starter.cutout_pct, self.n2_design_rpm,
+                                   n1_min)
         # the N2 below which the full model is left, when it does not depend on the inlet
         # temperature (turbofans: the EEC's physical minimum N2)
         self._n2_down_rpm = data.handover.down_frac_of_idle * adapter.idle_n2_rpm(self, None) \
             if adapter.idle_fixed else None
         self.low = SubIdleModel(self.low_params) if low_model is None else low_model(self)
+        # the engine-driven fuel pump (HP gearbox): its delivery at design N2 is the control's
+        # maximum fuel flow, in proportion to N2 below (what a seized core still gets)
+        self._wf_pump_pph = adapter.wf_max_pph(full)
         if data.starter.cutout_pct >= 100.0 * self.anchor["n2_idle_rpm"] / self.n2_design_rpm:
             raise ValueError(f"{full.p.name}: starter cut-out {data.starter.cutout_pct} % is not "
                              "below ground idle")
@@ -260,7 +276,11 @@ class FullRangeEngine:
             # wrapper's copies are brought up to date only when it hands down (_to_low)
             n2_down = self._n2_down_rpm if self._n2_down_rpm is not None else \
                 self.data.handover.down_frac_of_idle * self.ad.idle_n2_rpm(self, inp)
-            ph = transitions(self._limits, s, inp, self.ad.n2(s.full), n2_down, 0.0, 0.0, dt_s)
+            if inp.faults is NO_FAULTS:
+                ph = transitions(self._limits, s, inp, self.ad.n2(s.full), n2_down, 0.0, 0.0,
+                                 dt_s)
+            else:
+                return self._full_step_faulted(s, inp, n2_down, dt_s)
             if ph is not RUNNING:
                 return self._low_step(self._to_low(s, inp, ph), inp, dt_s)
             fs, out = self.full.step(s.full, inp, dt_s)
@@ -270,6 +290,28 @@ class FullRangeEngine:
             # s._replace(full=fs, last_out=out), built directly: this is the per-frame path
             return tuple.__new__(FullRangeState, (FULL, fs) + s[2:-1] + (out,)), out
         return self._low_step(s, inp, dt_s)
+
+    def _full_step_faulted(self, s: FullRangeState, inp: EngineInputs, n2_down: float,
+                           dt_s: float):
+        """The running engine's step under faults: the transitions with both speeds; a step
+        that the full model cannot balance (off its maps, held where it was) with a spool below
+        its ground-idle speed (a seizing spool) hands the engine down to the low-speed regime,
+        which runs anywhere."""
+        n1, n2 = self.ad.speeds(s.full)
+        ph = transitions(self._limits, s, inp, n2, n2_down, 0.0, 0.0, dt_s, n1)
+        if ph is not RUNNING:
+            return self._low_step(self._to_low(s, inp, ph), inp, dt_s)
+        fs, out = self.full.step(s.full, inp, dt_s)
+        a = self.anchor
+        if out.off_map and (n2 < a["n2_idle_rpm"] or n1 < a["n1_idle_rpm"]) \
+                and self.ad.speeds(fs) == (n1, n2):
+            # the full model cannot go on from here (no N2 is enough for it)
+            ph = transitions(self._limits, s, inp, n2, math.inf, 0.0, 0.0, dt_s, n1)
+            return self._low_step(self._to_low(s, inp, ph), inp, dt_s)
+        if s.blend or s.blend_from:
+            blend, out = self._blend(s, out, dt_s)
+            return s._replace(full=fs, blend=blend, blend_from=(), last_out=out), out
+        return s._replace(full=fs, last_out=out), out
 
     def _to_low(self, s: FullRangeState, inp: EngineInputs, ph) -> FullRangeState:
         """The low-speed regime's state from the running engine's: the same speeds, their rates,
@@ -311,7 +353,8 @@ class FullRangeEngine:
         tm = s.tm_burner_degR + s.qpc_btu_s * dt_s / lp.burner.metal_capacity_btu_degR
         n_idle = self.ad.idle_n2_rpm(self, inp)
         wf = self._start_fuel(s, inp, n2, n_idle)
-        ph = transitions(self._limits, s, inp, n2, 0.0, self._n2_up_rpm(inp, n_idle), wf, dt_s)
+        ph = transitions(self._limits, s, inp, n2, 0.0, self._n2_up_rpm(inp, n_idle), wf, dt_s,
+                         n1)
         engaged, lit = ph.starter_engaged, ph.lit
         sa = inp.supply.start_air_psia
         supply = d.starter.normal_supply_psia if sa is None else sa
@@ -329,6 +372,14 @@ class FullRangeEngine:
             x, r, ok = self.low.solve(guess, *args)     # the last flows are off this model's
             if r is not None:                            # range (a cut at high power)
                 break
+        if not ok and inp.faults is not NO_FAULTS:
+            # a fault moves the spools apart faster than the last solution can follow (a
+            # seizing core under a windmilling fan): start again from similarity
+            for guess in self._fresh_guesses(s, inp, n1, n2):
+                xg, rg, okg = self.low.solve(guess, *args)
+                if okg:
+                    x, r, ok = xg, rg, okg
+                    break
         if r is None:                 # nothing evaluates: hold the last outputs, flag off_map
             out = s.last_out._replace(off_map=True)
             return s._replace(n1_rpm=n1, n2_rpm=n2, tm_burner_degR=tm, last_out=out), out
@@ -400,20 +451,37 @@ class FullRangeEngine:
 
     def _start_fuel(self, s: FullRangeState, inp: EngineInputs, n2: float,
                     n_idle: float) -> float:
-        """The EEC's start fuel below idle: Wf/P3 against corrected N2, limited by the idle
-        governor (idle N2 n_idle); nothing when no fuel reaches the engine."""
+        """The fuel delivered below idle: the EEC's start fuel, Wf/P3 against corrected N2
+        (times the faults' start_fuel_scale; unlit, never less than the nominal light-off fuel),
+        limited by the idle governor (idle N2 n_idle), then metered with the faults' fuel_scale
+        and capped at their fuel_max_pph and, with faults, at what the engine-driven pump gives
+        at this N2 (a seized core starves its burner); nothing when no fuel reaches the
+        engine."""
         if not inp.fuel_on:
             return 0.0
         f = self.data.start_fuel
         fl = inp.flight
         th = fl.t2_degR / T_SL_DEGR
         n2c = 100.0 * n2 / self.n2_design_rpm / math.sqrt(th)
-        wf = fct(n2c, f.ru_n2c0_pct, f.ru_dn2c_pct, f.ru_start) * s.p3_psia
+        fa = inp.faults
+        ru = fct(n2c, f.ru_n2c0_pct, f.ru_dn2c_pct, f.ru_start)
+        if fa is not NO_FAULTS:
+            # a schedule in error: unlit, the light-off fuel is at least the nominal one
+            # (a lean error starves the acceleration: a hung start, not a failed light-off)
+            sc = fa.start_fuel_scale
+            ru *= sc if s.lit or sc > 1.0 else 1.0
+        wf = ru * s.p3_psia
         gov = self.anchor["wf_idle_pph"] * (fl.p2_psia / P_SL_PSIA) * math.sqrt(th) \
             * (1.0 + f.governor_gain * (n_idle - n2) / n_idle)
         if gov < wf:
             wf = gov
-        return wf if wf > f.wf_min_pph else f.wf_min_pph
+        if wf < f.wf_min_pph:
+            wf = f.wf_min_pph
+        if fa is NO_FAULTS:
+            return wf
+        wf *= fa.fuel_scale
+        cap = min(fa.fuel_max_pph, self._wf_pump_pph * n2 / self.n2_design_rpm)
+        return wf if wf < cap else max(cap, 0.0)
 
 
 # ------------------------------------------------------------------------------------ adapters
@@ -435,6 +503,10 @@ class GexxAdapter:
     @staticmethod
     def flow_factor(full):
         return full.p.scaling.flow_factor
+
+    @staticmethod
+    def wf_max_pph(full):
+        return full.p.control.fuel_max_pph
 
     @staticmethod
     def mass_factor(full):
@@ -551,7 +623,11 @@ class GexxAdapter:
         lo = full.p.ranges.pla_min
         fs, _ = full.initial_state(with_lever(inp, lo))
         c = full.p.control
-        wf = min(max(s.wf_pph, c.fuel_min_pph), c.fuel_max_pph)
+        wf = s.wf_pph
+        fa = inp.faults
+        if fa is not NO_FAULTS and fa.fuel_scale > 1e-3:
+            wf /= fa.fuel_scale       # the control's command: what it delivered, metering undone
+        wf = min(max(wf, c.fuel_min_pph), c.fuel_max_pph)
         # the control measures what the engine has now (P3/P2, speed rate), not the idle values
         return fs._replace(n_rpm=s.n2_rpm, ndot_rpm_s=s.n2dot_rpm_s,
                            tm_burner_degR=s.tm_burner_degR, qpc_btu_s=s.qpc_btu_s, wf_pph=wf,
@@ -585,6 +661,10 @@ class TurbofanAdapter:
     @staticmethod
     def flow_factor(full):
         return 1.0              # sized from its own design data, never flow-scaled
+
+    @staticmethod
+    def wf_max_pph(full):
+        return full.p.control.wf_max_pph
 
     mass_factor = flow_factor
 
@@ -718,13 +798,20 @@ class TurbofanAdapter:
         full = eng.full
         c = full.p.control
         wf = min(max(s.wf_pph, c.wf_min_pph), c.wf_max_pph)
+        cmd = wf
+        fa = inp.faults
+        if fa is not NO_FAULTS:
+            # s.wf_pph was delivered: the EEC's command is that with the metering error undone
+            if fa.fuel_scale > 1e-3:
+                cmd = min(max(s.wf_pph / fa.fuel_scale, c.wf_min_pph), c.wf_max_pph)
+            wf = min(cmd * fa.fuel_scale, fa.fuel_max_pph)
         # the ground-idle steady state as the starting point, the cycle balanced at these
         # speeds, fuel and metal temperature
         fs = eng.anchor["state"]._replace(n1_rpm=s.n1_rpm, n2_rpm=s.n2_rpm,
                                           tm_burner_degR=s.tm_burner_degR, wf_pph=wf)
         fs, out = full.rebalance(fs, inp)
-        # the EEC carries on from the fuel it has, against what it now measures
-        return fs._replace(ctrl_ru=wf / out.p3_psia, ctrl_elapsed_s=0.0)
+        # the EEC carries on from the fuel it commands, against what it now measures
+        return fs._replace(ctrl_ru=cmd / out.p3_psia, ctrl_elapsed_s=0.0)
 
     @staticmethod
     def offset(out, d_thrust, d_egt):

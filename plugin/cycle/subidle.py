@@ -26,7 +26,10 @@ Extension method (engines/README.md, "Low-speed characteristics"):
 - Burner: heat release times a combustion efficiency on the burner loading (Lefebvre's theta,
   P3^1.75 exp(T3/300) / W), eta = 1 - (1 - eta_ref)^(theta/theta_ref); heat soak of Eq. 3.
 - Shafts: torque balance (speed never below zero), friction torque, accessory and pump loads,
-  starter torque on the HP spool.
+  starter torque on the HP spool. A malfunction's drag (the inputs' Faults: lp_drag_lbf_ft,
+  hp_drag_lbf_ft; a single spool takes both) adds to the friction torque, with its shape
+  Q tanh(N / friction speed): Coulomb-like, it holds a spool at rest and never drives it
+  backwards.
 - Health (the inputs' Health record): flow scalars divide the characteristics' reference flows
   (compressors, turbines, nozzle areas); efficiency scalars multiply the ideal rise of a compressor
   and the work of a turbine where they do work, and divide them where the blade row is a loss
@@ -42,6 +45,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+from ..interfaces import NO_FAULTS
 from ..units import (G_LBM_FT_PER_LBF_S2, J_FT_LBF_PER_BTU, P_SL_PSIA, R_AIR_FT_LBF_PER_LBM_DEGR,
                      RPM_DOT_PER_BTU_S, T_SL_DEGR)
 from .nozzle import convergent_gross_thrust
@@ -346,13 +350,20 @@ class SubIdleModel:
         ram = w2 * fl.v0_ft_s / G_LBM_FT_PER_LBF_S2
         a2, a3 = p.lp_load
         c2, c3 = p.hp_load
+        q_lp, q_hp = p.lp_friction_lbf_ft, p.hp_friction_lbf_ft
+        fa = inp.faults
+        if fa is not NO_FAULTS:           # a seizing or distressed bearing's drag
+            if p.turbofan:
+                q_lp, q_hp = q_lp + fa.lp_drag_lbf_ft, q_hp + fa.hp_drag_lbf_ft
+            else:
+                q_hp = q_hp + fa.lp_drag_lbf_ft + fa.hp_drag_lbf_ft
         if p.turbofan:
             pw_lp = pw_lpt - pw_fan - pw_boost - n1 * n1 * (a2 + a3 * n1) \
-                - self._friction(p.lp_friction_lbf_ft, n1)
+                - self._friction(q_lp, n1)
         else:
             pw_lp = 0.0
         pw_hp = pw_hpt - pw_hpc - n2 * n2 * (c2 + c3 * n2) \
-            - self._friction(p.hp_friction_lbf_ft, n2) - offtake_btu_s + starter_btu_s
+            - self._friction(q_hp, n2) - offtake_btu_s + starter_btu_s
         r = SubIdleResult(w2, w13, w21, p13, t13, p3, t3, w36, t4, p4, t41, p45, t45, p5, t5, p7,
                           w45, fg_c, fg_b, ram, pw_lp, pw_hp, pw_hpt, pw_lpt, pw_fan, pw_boost,
                           pw_hpc, qpc, far, theta_rel, eta_b)

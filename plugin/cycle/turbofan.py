@@ -11,6 +11,11 @@ continuity balances remain: booster and HPC flow, HPT and LPT flow function, cor
 flow. Their independents are the fan, booster and HPC operating-line parameters, the bypass ratio and
 the two turbine pressure ratios. They are solved with a fixed number of passes per step using a
 Jacobian computed at initialization and updated by the damped Broyden formula (Eq. 14).
+
+Malfunctions (the inputs' Faults): the fuel delivered is the EEC's command times fuel_scale,
+capped at fuel_max_pph (the state's wf_pph is what is delivered, its ctrl_ru the EEC's own
+command); the shaft drags take their power Q omega from the spools' balances (the steady solver
+ignores them). Flame and regime are the full-range wrapper's (fullrange.py, phases.py).
 """
 
 from __future__ import annotations
@@ -22,10 +27,10 @@ from typing import NamedTuple
 import numpy as np
 
 from ..control.fadec import TurbofanControl
-from ..interfaces import (NEW, Capabilities, EngineInputs, Health, Loads, engine_inputs,
-                          limit)
-from ..units import (BTU_S_PER_HP, G_LBM_FT_PER_LBF_S2, P_SL_PSIA, RPM_DOT_PER_BTU_S, S_PER_H,
-                     T_SL_DEGR)
+from ..interfaces import (NEW, NO_FAULTS, Capabilities, EngineInputs, Health, Loads,
+                          engine_inputs, limit)
+from ..units import (BTU_S_PER_HP, G_LBM_FT_PER_LBF_S2, J_FT_LBF_PER_BTU, P_SL_PSIA,
+                     RPM_DOT_PER_BTU_S, S_PER_H, T_SL_DEGR)
 from .gas import GasModel
 from .maps import ScaledCompressor, ScaledTurbine
 from .nozzle import convergent_flow, convergent_gross_thrust
@@ -33,6 +38,8 @@ from .solver import OFF_MAP, newton
 from .thermo import compress, expand_ideal
 
 N_BAL = 6   # continuity balances
+BTU_S_PER_LBF_FT_RPM = 2.0 * math.pi / 60.0 / J_FT_LBF_PER_BTU   # torque x speed -> power
+MIN_SPEED_RPM = 1.0         # a spool dragged to a stop is held here (the wrapper hands it down)
 
 
 def _inverse(jac: np.ndarray) -> np.ndarray:
@@ -389,6 +396,10 @@ class TurbofanEngine:
         # shafts (Eq. 2)
         par_lp = p.lp_parasitic_btu_s * (n1 / p.n1_design_rpm) ** 2
         par_hp = p.hp_parasitic_btu_s * (n2 / p.n2_design_rpm) ** 2
+        fa = inp.faults
+        if fa is not NO_FAULTS:          # a malfunction's drag torque on either shaft
+            par_lp += fa.lp_drag_lbf_ft * n1 * BTU_S_PER_LBF_FT_RPM
+            par_hp += fa.hp_drag_lbf_ft * n2 * BTU_S_PER_LBF_FT_RPM
         offtake = inp.loads.offtake_hp * BTU_S_PER_HP
         n1dot = RPM_DOT_PER_BTU_S * (pw_lpt - pw_fan - pw_boost - par_lp) / (
             p.lp_inertia_slug_ft2 * n1)
@@ -470,11 +481,23 @@ class TurbofanEngine:
         tm = s.tm_burner_degR + s.qpc_btu_s * dt_s / p.soak_metal_capacity_btu_degR
         elapsed = s.ctrl_elapsed_s + dt_s
         wf, ru = s.wf_pph, s.ctrl_ru
+        fa = inp.faults
+        faulted = fa is not NO_FAULTS
+        if faulted:
+            # a dragged spool stops, never turns backwards
+            n1 = n1 if n1 > MIN_SPEED_RPM else MIN_SPEED_RPM
+            n2 = n2 if n2 > MIN_SPEED_RPM else MIN_SPEED_RPM
         if elapsed >= p.control.sample_period_s - 1e-9:      # the EEC runs on its own frame
             wf, ru = p.control.step(inp, elapsed, n1, n2, s.n1dot_rpm_s, s.n2dot_rpm_s,
                                     s.p3_psia, s.egt_degR, s.ctrl_ru, p.n1_design_rpm,
                                     p.n2_design_rpm)
             elapsed = 0.0
+            if faulted:
+                # metered: the EEC's command times the valve's error, capped at what the pump
+                # gives (the EEC keeps its command, ru: it cannot see the error)
+                wf *= fa.fuel_scale
+                if wf > fa.fuel_max_pph:
+                    wf = fa.fuel_max_pph
         x, jac, jinv = s.x, s.jac, s.jinv
         b = p.broyden_damping
         prev = None

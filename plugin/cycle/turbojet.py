@@ -7,6 +7,12 @@ burner metal temperature are integrated explicitly (Eq. 2, Eq. 3); the station-7
 
 State, inputs and outputs are immutable values; ``step`` is pure. State and outputs, built every
 step, are NamedTuples: as immutable as frozen dataclasses and several times cheaper to build.
+
+Malfunctions (the inputs' Faults): the fuel burnt is the control's command (the state's wf_pph,
+CNTRL's integrator) times fuel_scale, capped at fuel_max_pph (the outputs' wf_pph); both shaft
+drags (lp_drag_lbf_ft + hp_drag_lbf_ft: one spool) take their power Q omega from the shaft
+balance. n1_control_lost does not apply: CNTRL governs the one spool's speed already. Flame and
+regime are the full-range wrapper's (fullrange.py, phases.py).
 """
 
 from __future__ import annotations
@@ -19,9 +25,12 @@ import numpy as np
 
 from ..config import num, nums
 from ..control.gexx import GexxControl, measured
-from ..interfaces import NEW, TRUE_SENSORS, Capabilities, EngineInputs, Loads, limit
+from ..interfaces import NEW, NO_FAULTS, TRUE_SENSORS, Capabilities, EngineInputs, Loads, limit
 from ..tables import fct
-from ..units import G_LBM_FT_PER_LBF_S2, S_PER_H, T_SL_DEGR
+from ..units import G_LBM_FT_PER_LBF_S2, J_FT_LBF_PER_BTU, S_PER_H, T_SL_DEGR
+
+BTU_S_PER_LBF_FT_RPM = 2.0 * math.pi / 60.0 / J_FT_LBF_PER_BTU   # torque x speed -> power
+MIN_SPEED_RPM = 1.0         # a spool dragged to a stop is held here (the wrapper hands it down)
 from .burner import Burner
 from .compressor import CompressorMap
 from .gas import GasModel
@@ -119,7 +128,7 @@ class GexxState(NamedTuple):
     w7_lbm_s: float
     h7_btu_lbm: float
     p7_psia: float
-    wf_pph: float            # ZWFM, fuel flow demand = metered fuel
+    wf_pph: float            # ZWFM, the control's fuel flow demand (metered fuel but for a fault)
     a8_in2: float            # ZA8
     vsv_deg: float           # ZVSV2
     trb_idx: tuple[int, int, int, int, int]
@@ -291,6 +300,8 @@ class GexxEngine:
     def _step(self, s: GexxState, inp: EngineInputs, dt_s: float) -> tuple[GexxState, GexxOutputs]:
         p = self.p
         n = s.n_rpm if s.hold_speed else s.n_rpm + s.ndot_rpm_s * dt_s
+        if inp.faults is not NO_FAULTS and n < MIN_SPEED_RPM:
+            n = MIN_SPEED_RPM              # a dragged spool stops, never turns backwards
         tm = s.tm_burner_degR + s.qpc_btu_s * dt_s * p.burner.soak_metal_gain \
             / p.scaling.mass_factor
         elapsed = s.ctrl_elapsed_s + dt_s
@@ -358,7 +369,15 @@ class GexxEngine:
         bleed = inp.loads.bleed_frac * w3
         w36 = w3 - (wc_nch + wc_ch) - bleed
         # burner with heat soak
-        wfc = wf_pph / S_PER_H
+        fa = inp.faults
+        faulted = fa is not NO_FAULTS
+        wf_burnt = wf_pph
+        if faulted:
+            # metered: the command times the valve's error, capped at what the pump gives
+            wf_burnt = wf_pph * fa.fuel_scale
+            if wf_burnt > fa.fuel_max_pph:
+                wf_burnt = fa.fuel_max_pph
+        wfc = wf_burnt / S_PER_H
         t4, p4, w4, far4, qpc = p.burner.evaluate(w36, wfc, t3, p3, tm, loss_scale,
                                                   b_eff)
         h4 = gas.h_products(t4, far4)
@@ -389,7 +408,11 @@ class GexxEngine:
         pw_t = w41 * dh41
         pw_acc = k * p.accessory_scale * xnh * xnh * (p.accessory_c2 + xnh * p.accessory_c3)
         j = p.inertia_slug_ft2 * p.scaling.mass_factor
-        xnhdot = p.accel_const * (pw_t - pw_c - pw_acc) / (j * xnh)
+        if not faulted:
+            xnhdot = p.accel_const * (pw_t - pw_c - pw_acc) / (j * xnh)
+        else:                            # a malfunction's drag torque on the shaft
+            pw_drag = (fa.lp_drag_lbf_ft + fa.hp_drag_lbf_ft) * xnh * BTU_S_PER_LBF_FT_RPM
+            xnhdot = p.accel_const * (pw_t - pw_c - pw_acc - pw_drag) / (j * xnh)
         # station-7 volume and nozzle, substepped over the coming step
         w7, h7, p7 = s.w7_lbm_s, s.h7_btu_lbm, s.p7_psia
         duct = p.exhaust_loss_coeff * loss_scale
@@ -413,7 +436,7 @@ class GexxEngine:
         ram = w2 * fl.v0_ft_s / G_LBM_FT_PER_LBF_S2
         out = GexxOutputs(
             lever=inp.command.lever, phase="run", n_rpm=xnh, n_pct=100.0 * xnh / p.design_speed_rpm,
-            ndot_rpm_s=xnhdot, pnrm_pct=pnrm, p3q2=p3q2, wf_pph=wf_pph, a8_in2=a8_in2,
+            ndot_rpm_s=xnhdot, pnrm_pct=pnrm, p3q2=p3q2, wf_pph=wf_burnt, a8_in2=a8_in2,
             vsv_deg=vsv_deg, w2_lbm_s=w2, p3_psia=p3, t3_degR=t3, t4_degR=t4, t41_degR=t41,
             p5_psia=p5_turb, t5_degR=t5, w5_lbm_s=w41 + wc_nch, p7_psia=p7_now, t7_degR=t7_now,
             w7_lbm_s=w7_now, bleed_lbm_s=bleed, pw_turbine_btu_s=pw_t,

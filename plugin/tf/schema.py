@@ -10,7 +10,7 @@ from pathlib import Path
 GENERATED = ("tf.toml", "tf_subidle.toml")      # the generator's outputs: not engine data
 # the data of the systems around the engine (plugin/systems/): not what the TF model is made of
 SYSTEMS_DATA = ("oil.toml", "reverser.toml", "start_air.toml", "autostart.toml",
-                "indications.toml")
+                "indications.toml", "fire.toml", "malfunctions.toml")
 # fuel flows, as fractions of the steady one, at which the rates and outputs are tabulated
 # (speeds held): the large-signal response of a slam, whose acceleration and deceleration
 # schedules reach 3 and 0.3 times the steady fuel at altitude (4.5.3.5: nonlinear methods)
