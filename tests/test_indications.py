@@ -437,3 +437,47 @@ def test_bad_data_names_the_key(tmp_path, section, key, value, match):
 def test_missing_file_is_a_config_error(tmp_path):
     with pytest.raises(ConfigError, match="indications.toml: file not found"):
         load_indications(tmp_path)
+
+
+# ----------------------------------------------------------------------------- issue 14
+def test_start_valve_stuck_open_shows_starter_cutout_then_the_starter_fails(p):
+    """start-valve-stuck-open: the valve stays open past cut-out; STARTER CUTOUT shows after its
+    delay above cut-out + margin; after [overspeed] time_s at a normal start's air above the
+    overspeed N2 the starter fails (latched, no torque). A normal start never fails it."""
+    from plugin.systems.start_air import ValveInputs, initial_valve, load_start_air, step_valve
+    sa = load_start_air(ENGINES / "cf6-class")
+    pamb, tamb, duct = 14.696, 518.67, sa.starter.ref_psig
+    cut = p.alerts.starter_cutout_pct
+    margin = cut + p.alerts.starter_cutout_margin_pct
+    assert sa.overspeed.n2_pct == margin and 20.0 <= sa.overspeed.time_s <= 40.0
+
+    def start(stuck, t_end=90.0, dt=0.05):
+        """N2 from 20 % at 1 %/s to idle 58 % (past the margin at 35 s); with the valve stuck
+        open, 0.2 %/s more from 38 s (its air spins the engine a little faster); the valve
+        commanded below cut-out only."""
+        v = initial_valve(sa, running=False, t_degR=tamb)
+        s = initial_state(p, idle(n2_pct=20.0, starting=True, start_valve_open=True))
+        t, trace = 0.0, []
+        while t < t_end - 1e-9:
+            t += dt
+            n2 = min(20.0 + t, 58.0) + (max(0.0, t - 38.0) * 0.2 if stuck else 0.0)
+            v, vo = step_valve(sa, v, ValveInputs(n2 < cut, duct, pamb, n2, tamb,
+                                                  stuck_open=stuck), dt)
+            s, _, al = step(p, s, idle(n2_pct=n2, start_valve_open=vo.valve_open_norm > 0.5,
+                                       starting=n2 < 58.0), dt)
+            trace.append((t, n2, vo, al))
+        return trace
+    ok = start(False)
+    assert not any(vo.starter_failed or al.starter_cutout for _, _, vo, al in ok)
+    assert ok[-1][2].valve_open_norm == 0.0
+    tr = start(True)
+    assert all(vo.valve_open_norm == 1.0 for t, _, vo, _ in tr if t > 2.0)   # never closes
+    t_over = next(t for t, n2, _, _ in tr if n2 > margin)
+    t_alert = next(t for t, _, _, al in tr if al.starter_cutout)
+    assert t_alert == pytest.approx(t_over + p.alerts.starter_cutout_delay_s, abs=0.11)
+    t_fail = next(t for t, _, vo, _ in tr if vo.starter_failed)
+    assert t_fail == pytest.approx(t_over + sa.overspeed.time_s, abs=0.11)
+    assert t_alert < t_fail                            # the crew sees the alert first
+    after = [(vo, al) for t, _, vo, al in tr if t >= t_fail]
+    assert all(vo.starter_failed and vo.torque_factor == 0.0 and vo.supply_psia == pamb
+               and al.starter_cutout for vo, al in after)   # latched: no torque, alert stays

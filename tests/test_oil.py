@@ -379,3 +379,16 @@ def test_no_oil_file_means_no_oil_system(tmp_path):
     assert oil.load_oil(tmp_path) is None
     shutil.copy(ENGINES / "gexx" / "oil.toml", tmp_path / "oil.toml")
     assert oil.load_oil(tmp_path) == GEXX
+
+
+# ------------------------------------------------------------------------------------ issue 14
+def test_a_distressed_bearings_heat_warms_the_oil():
+    """extra_heat_btu_s (bearing-failure) adds to the bearings' heat: the oil settles hotter,
+    by about the heat over the sinks' conductance; 0 is the healthy engine exactly."""
+    s, o0 = settled(CF6, cruise())
+    assert settled(CF6, cruise(extra_heat_btu_s=0.0)) == (s, o0)
+    s1, o1 = run(CF6, s, cruise(extra_heat_btu_s=20.0), 1.0)
+    assert o1.heat_btu_s == pytest.approx(o0.heat_btu_s + 20.0, rel=0.01)
+    _, o2 = run(CF6, s1, cruise(extra_heat_btu_s=20.0), 3600.0, dt=5.0)
+    assert degC(o2) > degC(o0) + 5.0
+    assert o2.pressure_psid < o0.pressure_psid        # hotter, thinner oil reads lower

@@ -13,6 +13,29 @@ gives the same.
 Every sensor is a first-order lag integrated exactly (1 - exp(-dt/tau)), so the step size does not
 matter; the alerts compare the indicated values (what the EICAS computer reads) against limits,
 and their delays count the time a condition has held.
+
+Sensor failures (issue 14; IndicationInputs.sensor_faults, MAVLink FAILURE_TYPE numbers) act on
+each sensor's reading after its normal lag. The healthy chain keeps running underneath (the
+state's sensor fields stay the healthy readings), so clearing a mode (0) restores the healthy
+reading at once. Each sensor's range ([sensor_faults]) has its low end as the zero signal (0 for
+speeds, flow, pressure, quantity and vibration, -60 C for the temperatures). Per sensor:
+  1 off: reads the zero signal and sets its bit of Indicated.invalid_mask (bit i = SensorFaults
+    field i; the vibration bit covers both AVM channels): the display blanks it;
+  2 stuck: holds the reading shown when it failed;
+  3 garbage: a uniform random reading over the range at every sample;
+  4 wrong: wrong_factor x the healthy reading, measured from the zero signal;
+  5 slow: its time constant x slow_factor, lagging from the reading shown when it failed;
+  6 delayed: the healthy reading delay_s late (a fixed-length ring of samples, one per
+    [sensors] update_period_s, the data bus's period at which the host steps this);
+  7 intermittent: off (as 1) and good in turns at random intervals (uniform over 0.25-1.75 x
+    intermittent_mean_s), starting off.
+Randomness is plugin/noise.py's counter hash (no generator in the state): garbage indexed by the
+sample's time (t_s in microseconds), intermittence by its toggle count, each with a per-channel
+seed mixed with noise_seed (per engine). The alerts read the failed readings (the EICAS reads the
+sensor); an invalid (off) reading meets no alert condition (the EICAS does not evaluate a
+parameter it flags invalid). The low oil pressure switch is a switch of its own: it keeps the
+healthy transmitter's pressure. With no sensor fault (sensor_faults is NO_SENSOR_FAULTS) the step
+is the healthy one, at the cost of an identity check.
 """
 
 from __future__ import annotations
@@ -22,9 +45,22 @@ from math import exp
 from pathlib import Path
 from typing import NamedTuple
 
-from ..config import load, num, open_section
+from ..config import load, num, nums, open_section
+from ..interfaces import NO_SENSOR_FAULTS, SensorFaults
+from ..noise import uniform
 
 ROUND_OFF_S = 1e-9    # a delay is reached when the summed steps are within round-off of it
+INVALID = float("nan")  # an invalid (off) reading as the alerts see it: every comparison with it
+                        # is false, so no alert condition is met on it (never stored or shown)
+NOISE_TICKS_PER_S = 1e6  # garbage is indexed by the sample's time in microseconds
+MAX_DELAY_SLOTS = 4096   # a delayed sensor's ring never holds more samples than this
+# channels of the sensor chains, in the order of IndicationState's sensor fields; the sensor
+# (SensorFaults field) each channel belongs to: the AVM's two channels share one
+CHANNELS = ("n1", "n2", "egt", "fuel_flow", "oil_pressure", "oil_temperature", "oil_quantity",
+            "vibration_n1", "vibration_n2")
+CHANNEL_SENSOR = (0, 1, 2, 3, 4, 5, 6, 7, 7)
+GARBAGE_SEED = 0x6A52_0000        # + 16 noise_seed + channel: garbage draws
+INTERMITTENT_SEED = 0x1D7E_0000   # + 16 noise_seed + sensor: intermittent intervals
 
 
 class IndicationInputs(NamedTuple):
@@ -46,6 +82,12 @@ class IndicationInputs(NamedTuple):
     autostart_fault: bool
     imbalance_n1: float = 0.0     # malfunction hooks (issue 14): added rotor imbalance, in the
     imbalance_n2: float = 0.0     # vibration units at 100 % speed
+    sensor_faults: SensorFaults = NO_SENSOR_FAULTS   # failure mode of each sensor
+    t_s: float = 0.0              # simulation time (the garbage sensors' noise index)
+    noise_seed: int = 0           # per engine, so that engines' noise differs
+    fire_warning: bool = False    # the fire system's FIRE (plugin/systems/fire.py)
+    fire_loop_fault: bool = False  # ... and its loop fault
+    chip: bool = False            # the magnetic chip detector made (debris in the oil)
 
 
 class Indicated(NamedTuple):
@@ -59,6 +101,9 @@ class Indicated(NamedTuple):
     vibration_n1: float           # AVM units 0..5
     vibration_n2: float
     egt_max_degR: float           # the highest indicated EGT since the last reset
+    invalid_mask: int = 0         # failed-off sensors (the display blanks): bit i = SensorFaults
+                                  # field i (n1 1, n2 2, egt 4, fuel_flow 8, oil_pressure 16,
+                                  # oil_temperature 32, oil_quantity 64, vibration 128)
 
 
 class Alerts(NamedTuple):
@@ -71,11 +116,22 @@ class Alerts(NamedTuple):
     starter_cutout: bool
     egt_exceedance: bool
     autostart_fault: bool
+    fire: bool = False            # FIRE ENG warning (the detector loops' logic)
+    fire_loop_fault: bool = False  # a detector loop faulted: single-loop operation
+    oil_chip: bool = False        # the magnetic chip detector
+
+
+# the EICAS messages that are not the alert's name upper-cased: the 747-400's FIRE ENG n warning
+# (the engine's number follows in the host's message); the chip detector (no 747/CF6 cockpit chip
+# light found, systems.md 1.5: the wording is notional)
+ALERT_TEXT = {"fire": "FIRE ENG", "oil_chip": "OIL CHIP DETECTED"}
 
 
 def alert_text(name: str) -> str:
-    """An alert's EICAS message (747-400 style): oil_pressure_low -> OIL PRESSURE LOW."""
-    return name.replace("_", " ").upper()
+    """An alert's EICAS message (747-400 style): oil_pressure_low -> OIL PRESSURE LOW, fire ->
+    FIRE ENG."""
+    text = ALERT_TEXT.get(name)
+    return text if text is not None else name.replace("_", " ").upper()
 
 
 # ------------------------------------------------------------------------------------ data
@@ -133,16 +189,40 @@ class AlertLimits:
 
 
 @dataclass(frozen=True, slots=True)
+class SensorFaultData:
+    """What the sensor failure modes read: the ranges garbage spans (each sensor's), the wrong
+    sensor's factor, the slow one's time-constant factor, the delayed one's delay, the
+    intermittent one's mean interval between toggles."""
+    n1_range_pct: tuple = nums(2, increasing=True, lo=0.0, hi=200.0)
+    n2_range_pct: tuple = nums(2, increasing=True, lo=0.0, hi=200.0)
+    egt_range_degR: tuple = nums(2, increasing=True, lo=0.0, hi=5000.0)
+    fuel_flow_range_pph: tuple = nums(2, increasing=True, lo=0.0, hi=1e6)
+    oil_pressure_range_psid: tuple = nums(2, increasing=True, lo=0.0, hi=2000.0)
+    oil_temperature_range_degR: tuple = nums(2, increasing=True, lo=0.0, hi=2000.0)
+    oil_quantity_range_qt: tuple = nums(2, increasing=True, lo=0.0, hi=200.0)
+    vibration_range_units: tuple = nums(2, increasing=True, lo=0.0, hi=20.0)
+    wrong_factor: float = num(0.0, 10.0)
+    slow_factor: float = num(1.0, 1000.0)
+    delay_s: float = num(0.0, 60.0)
+    intermittent_mean_s: float = num(0.05, 600.0)
+
+
+@dataclass(frozen=True, slots=True)
 class IndicationParams:
     sensors: SensorLags
     egt: EgtProbe
     vibration: Vibration
     alerts: AlertLimits
+    faults: SensorFaultData
     # derived for the step (plain tuples: one attribute read each)
     rates_per_s: tuple    # 1/tau of speeds, fuel flow, oil pressure, temperature, quantity, AVM
     egt_law: tuple        # tau_ref_s, p3_ref_psia, k, P3 below which tau is at its cap (psia)
     avm: tuple            # residual_n1, residual_n2, max_units, n1_valid_pct
     limits: tuple         # the alert thresholds, delays less round-off (see step)
+    garbage_ranges: tuple  # per channel: (low, span) of the sensor's range (garbage spans it,
+                           # off reads its low end)
+    delay_slots: int      # the delayed sensor's delay in samples of update_period_s (its ring
+                          # holds one more: the newest); 0: set at onset from the step
 
 
 def load_indications(engine_dir: Path) -> IndicationParams:
@@ -163,6 +243,7 @@ def load_indications(engine_dir: Path) -> IndicationParams:
                         "(the switch's hysteresis band)")
     if al.oil_temp_transient_degR <= al.oil_temp_continuous_degR:
         raise al_s.fail("oil_temp_transient_degR", "must be above oil_temp_continuous_degR")
+    sf = load(SensorFaultData, top.section("sensor_faults"))
     top.finish()
     # tau_ref (p3_ref / p3)^k reaches tau_max at p3 = p3_ref (tau_ref / tau_max)^(1/k)
     k = egt.flow_exponent
@@ -179,8 +260,17 @@ def load_indications(engine_dir: Path) -> IndicationParams:
               al.filter_bypass_delay_s - r,
               al.starter_cutout_pct + al.starter_cutout_margin_pct, al.starter_cutout_delay_s - r,
               al.start_egt_limit_degR, al.egt_redline_degR)
-    return IndicationParams(sn, egt, v, al, rates, (egt.tau_ref_s, egt.p3_ref_psia, k, floor),
-                            (v.residual_n1, v.residual_n2, v.max_units, v.n1_valid_pct), limits)
+    ranges = (sf.n1_range_pct, sf.n2_range_pct, sf.egt_range_degR, sf.fuel_flow_range_pph,
+              sf.oil_pressure_range_psid, sf.oil_temperature_range_degR,
+              sf.oil_quantity_range_qt, sf.vibration_range_units, sf.vibration_range_units)
+    # the ring holds one sample per period of the data bus (the step's period in the
+    # installation); with no period given (every frame), one per frame of the onset's step
+    slots = (max(1, min(MAX_DELAY_SLOTS, round(sf.delay_s / sn.update_period_s)))
+             if sn.update_period_s > 0.0 else 0)
+    return IndicationParams(sn, egt, v, al, sf, rates,
+                            (egt.tau_ref_s, egt.p3_ref_psia, k, floor),
+                            (v.residual_n1, v.residual_n2, v.max_units, v.n1_valid_pct), limits,
+                            tuple((lo, hi - lo) for lo, hi in ranges), slots)
 
 
 # ------------------------------------------------------------------------------------ state
@@ -207,6 +297,17 @@ class IndicationState(NamedTuple):
     starter_cutout: bool
     starter_cutout_s: float       # how long the start valve has been open past cut-out
     egt_exceedance: bool          # latched until the state is made again
+    faults: object = None         # SensorFaultState while a sensor has failed; None: all healthy
+
+
+class SensorFaultState(NamedTuple):
+    """The failed sensors' memory, per channel (CHANNELS order)."""
+    modes: tuple                  # each channel's mode at the last step
+    readings: tuple               # what each channel shows (its failed reading, or the healthy)
+    memory: tuple                 # per mode: stuck the held value; slow its lag's output;
+                                  # delayed the ring of samples (oldest first); intermittent
+                                  # (good, next toggle time s, toggles so far); else None
+    invalid_mask: int
 
 
 # ------------------------------------------------------------------------------------ physics
@@ -224,18 +325,95 @@ def _avm(residual: float, imbalance: float, n_pct: float, cap: float) -> float:
 
 
 def indicated(p: IndicationParams, s: IndicationState) -> Indicated:
-    """What the cockpit shows from a state (N1 vibration blanked at low N1)."""
-    return Indicated(s.n1_pct, s.n2_pct, s.egt_degR, s.fuel_flow_pph, s.oil_pressure_psid,
-                     s.oil_temperature_degR, s.oil_quantity_qt,
-                     s.vibration_n1 if s.n1_pct >= p.avm[3] else 0.0,
-                     s.vibration_n2, s.egt_max_degR)
+    """What the cockpit shows from a state (N1 vibration blanked at low N1; a failed sensor's
+    reading in place of its healthy one)."""
+    f = s.faults
+    if f is None:
+        return Indicated(s.n1_pct, s.n2_pct, s.egt_degR, s.fuel_flow_pph, s.oil_pressure_psid,
+                         s.oil_temperature_degR, s.oil_quantity_qt,
+                         s.vibration_n1 if s.n1_pct >= p.avm[3] else 0.0,
+                         s.vibration_n2, s.egt_max_degR)
+    r = f.readings
+    return Indicated(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7] if r[0] >= p.avm[3] else 0.0,
+                     r[8], s.egt_max_degR, f.invalid_mask)
 
 
 def alerts(s: IndicationState, inp: IndicationInputs) -> Alerts:
-    """The EICAS alerts of a state and this frame's discretes (reverser, autostart)."""
+    """The EICAS alerts of a state and this frame's discretes (reverser, autostart, fire,
+    chip)."""
     return Alerts(s.eng_fail, s.oil_pressure_low, s.oil_temperature, s.oil_filter_bypass,
                   not inp.reverser_locked and not inp.reverser_deployed, inp.reverser_deployed,
-                  s.starter_cutout, s.egt_exceedance, inp.autostart_fault)
+                  s.starter_cutout, s.egt_exceedance, inp.autostart_fault, inp.fire_warning,
+                  inp.fire_loop_fault, inp.chip)
+
+
+def _failed(p: IndicationParams, prev: SensorFaultState | None, shown: tuple, healthy: tuple,
+            truth: tuple, rates: tuple, sf: SensorFaults, t_s: float, seed: int,
+            dt_s: float) -> SensorFaultState | None:
+    """Each channel's mode applied to its healthy reading (after its lag). shown: what each
+    channel showed before this step (a stuck sensor holds it, a slow one lags from it); truth and
+    rates: each channel's input and 1/tau (the slow mode). None: every mode is 0."""
+    modes = tuple(sf[c] for c in CHANNEL_SENSOR)
+    if not any(modes):
+        return None
+    fd = p.faults
+    p_modes = prev.modes if prev is not None else (0,) * len(CHANNELS)
+    p_mem = prev.memory if prev is not None else (None,) * len(CHANNELS)
+    readings, memory, mask = [], [], 0
+    k_garbage = round(t_s * NOISE_TICKS_PER_S)
+    for c, m in enumerate(modes):
+        h = healthy[c]
+        onset = m != p_modes[c]
+        mem = None
+        if m == 1:                                  # off: the zero signal, flagged invalid
+            r = p.garbage_ranges[c][0]
+            mask |= 1 << CHANNEL_SENSOR[c]
+        elif m == 2:                                # stuck at what it showed when it failed
+            r = mem = shown[c] if onset else p_mem[c]
+        elif m == 3:                                # garbage over the sensor's range
+            lo, span = p.garbage_ranges[c]
+            r = lo + span * uniform(GARBAGE_SEED + 16 * seed + c, k_garbage)
+        elif m == 4:                                # wrong: a fixed fraction of the signal
+            lo = p.garbage_ranges[c][0]
+            r = lo + fd.wrong_factor * (h - lo)
+        elif m == 5:                                # slow: tau x slow_factor, from its reading
+            y = shown[c] if onset else p_mem[c]
+            r = mem = y + (truth[c] - y) * (1.0 - exp(-dt_s * rates[c] / fd.slow_factor))
+        elif m == 6:                                # delayed: a ring of samples, oldest first
+            ring = None if onset else p_mem[c]
+            if ring is None:                        # n samples back, and the newest
+                n = p.delay_slots if p.delay_slots > 0 else (
+                    max(1, min(MAX_DELAY_SLOTS, round(fd.delay_s / dt_s))) if dt_s > 0.0 else 0)
+                ring = (shown[c],) * (n + 1) if n > 0 else None
+            if ring is None:                        # no period known yet (every frame, dt 0)
+                r = shown[c]
+            else:
+                if dt_s > 0.0:                      # a sample: in at the end, the oldest out
+                    ring = ring[1:] + (h,)
+                r, mem = ring[0], ring
+        elif m == 7:                                # intermittent: off and good in turns
+            mean = fd.intermittent_mean_s
+            s_i = INTERMITTENT_SEED + 16 * seed + CHANNEL_SENSOR[c]
+            if onset:
+                good, nxt, j = False, t_s + mean * (0.25 + 1.5 * uniform(s_i, 0)), 0
+            else:
+                good, nxt, j = p_mem[c]
+            if t_s - nxt > 64.0 * mean:             # a jump in time: resume from now
+                nxt = t_s
+            while t_s >= nxt:
+                good, j = not good, j + 1
+                nxt += mean * (0.25 + 1.5 * uniform(s_i, j))
+            mem = (good, nxt, j)
+            if good:
+                r = h
+            else:
+                r = p.garbage_ranges[c][0]
+                mask |= 1 << CHANNEL_SENSOR[c]
+        else:                                       # 0 (or a mode unknown): the healthy one
+            r = h
+        readings.append(r)
+        memory.append(mem)
+    return SensorFaultState(modes, tuple(readings), tuple(memory), mask)
 
 
 # ------------------------------------------------------------------------------------ contract
@@ -257,12 +435,14 @@ def initial_state(p: IndicationParams, inp: IndicationInputs) -> IndicationState
 def step(p: IndicationParams, state: IndicationState, inp: IndicationInputs,
          dt_s: float) -> tuple[IndicationState, Indicated, Alerts]:
     """One step of every sensor and alert. The sensors are first-order lags integrated exactly
-    for an input held over the step; the alerts read the indicated values (what the EICAS
-    computer reads) and their timers count how long a condition has held at the step's end."""
+    for an input held over the step; a failed sensor's mode acts on its lagged reading; the
+    alerts read the indicated values (what the EICAS computer reads) and their timers count how
+    long a condition has held at the step's end."""
     (n1, n2, egt, ff, op, ot, oq, vib1, vib2, egt_max, eng_fail, t_fail, closed, _, t_oilp,
-     oil_t, t_hot, _, t_byp, _, t_cut, exceeded) = state
+     oil_t, t_hot, _, t_byp, _, t_cut, exceeded, faults0) = state
     (n1_t, n2_t, egt_t, ff_t, p3, op_t, ot_t, oq_t, bypass_in, rev_locked, rev_deployed,
-     valve_open, in_flight, fuel_on, starting, autostart_fault, imb1, imb2) = inp
+     valve_open, in_flight, fuel_on, starting, autostart_fault, imb1, imb2, sf, t_s, seed,
+     fire, loop_fault, chip) = inp
     r_n, r_ff, r_op, r_ot, r_oq, r_v = p.rates_per_s
     tau_ref, p3_ref, k, floor = p.egt_law
     res1, res2, cap, n1_valid = p.avm
@@ -280,8 +460,28 @@ def step(p: IndicationParams, state: IndicationState, inp: IndicationInputs,
     ot += (ot_t - ot) * (1.0 - exp(-dt_s * r_ot))
     oq += (oq_t - oq) * (1.0 - exp(-dt_s * r_oq))
     a = 1.0 - exp(-dt_s * r_v)
-    vib1 += (_avm(res1, imb1, n1_t, cap) - vib1) * a
-    vib2 += (_avm(res2, imb2, n2_t, cap) - vib2) * a
+    avm1 = _avm(res1, imb1, n1_t, cap)
+    avm2 = _avm(res2, imb2, n2_t, cap)
+    vib1 += (avm1 - vib1) * a
+    vib2 += (avm2 - vib2) * a
+    # the low oil pressure switch with its hysteresis band: a switch of its own on the oil
+    # pressure (the healthy transmitter's value: a failed transmitter does not move it)
+    closed = op < (sw_open if closed else sw_close)
+
+    fs = None
+    if sf is not NO_SENSOR_FAULTS:
+        fs = _failed(p, faults0, state[:9] if faults0 is None else faults0.readings,
+                     (n1, n2, egt, ff, op, ot, oq, vib1, vib2),
+                     (n1_t, n2_t, egt_t, ff_t, op_t, ot_t, oq_t, avm1, avm2),
+                     (r_n, r_n, 1.0 / tau_egt, r_ff, r_op, r_ot, r_oq, r_v, r_v), sf, t_s, seed,
+                     dt_s)
+        if fs is not None:
+            healthy = (n1, n2, egt, ff, op, ot, oq, vib1, vib2)
+            # the alerts read the failed readings; an invalid one meets no condition
+            rd, mask = fs.readings, fs.invalid_mask
+            n2 = INVALID if mask & 2 else rd[1]
+            egt = INVALID if mask & 4 else rd[2]
+            ot = INVALID if mask & 32 else rd[5]
     if egt > egt_max:
         egt_max = egt
 
@@ -291,10 +491,9 @@ def step(p: IndicationParams, state: IndicationState, inp: IndicationInputs,
     failed = powered and n2 < fail_set
     t_fail = t_fail + dt_s if failed else 0.0
     eng_fail = powered and ((eng_fail and n2 < fail_clear) or (failed and t_fail >= fail_delay))
-    # low oil pressure switch with its hysteresis band; the alert after its delay, inhibited at
-    # fuel cutoff (shut down or running down: the EICAS inhibit of the fuel control switch at
-    # CUTOFF) and while starting (the pressure builds after light-up)
-    closed = op < (sw_open if closed else sw_close)
+    # low oil pressure: the alert after its delay, inhibited at fuel cutoff (shut down or running
+    # down: the EICAS inhibit of the fuel control switch at CUTOFF) and while starting (the
+    # pressure builds after light-up)
     armed = closed and fuel_on and not starting
     t_oilp = t_oilp + dt_s if armed else 0.0
     oil_low = armed and t_oilp >= op_delay
@@ -313,10 +512,15 @@ def step(p: IndicationParams, state: IndicationState, inp: IndicationInputs,
     # EGT exceedance: over the limit in force (the start limit while starting), latched
     exceeded = exceeded or egt > (start_limit if starting else redline)
 
-    s = IndicationState(n1, n2, egt, ff, op, ot, oq, vib1, vib2, egt_max, eng_fail, t_fail,
-                        closed, oil_low, t_oilp, oil_t, t_hot, bypass, t_byp, cutout, t_cut,
-                        exceeded)
-    return s, Indicated(n1, n2, egt, ff, op, ot, oq, vib1 if n1 >= n1_valid else 0.0, vib2,
-                        egt_max), Alerts(eng_fail, oil_low, oil_t, bypass,
-                                         not rev_locked and not rev_deployed, rev_deployed,
-                                         cutout, exceeded, autostart_fault)
+    al = Alerts(eng_fail, oil_low, oil_t, bypass, not rev_locked and not rev_deployed,
+                rev_deployed, cutout, exceeded, autostart_fault, fire, loop_fault, chip)
+    if fs is None:
+        s = IndicationState(n1, n2, egt, ff, op, ot, oq, vib1, vib2, egt_max, eng_fail, t_fail,
+                            closed, oil_low, t_oilp, oil_t, t_hot, bypass, t_byp, cutout, t_cut,
+                            exceeded)
+        return s, Indicated(n1, n2, egt, ff, op, ot, oq, vib1 if n1 >= n1_valid else 0.0, vib2,
+                            egt_max), al
+    s = IndicationState(*healthy, egt_max, eng_fail, t_fail, closed, oil_low, t_oilp, oil_t,
+                        t_hot, bypass, t_byp, cutout, t_cut, exceeded, fs)
+    return s, Indicated(rd[0], rd[1], rd[2], rd[3], rd[4], rd[5], rd[6],
+                        rd[7] if rd[0] >= n1_valid else 0.0, rd[8], egt_max, mask), al

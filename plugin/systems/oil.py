@@ -19,7 +19,8 @@ The physics, in the order of a step:
 - a lumped oil mass (tank, lines, coolers) heated by the bearings and gears (viscous drag,
   Palmgren, windage, and the thrust bearing's load) and cooled by the fuel-oil heat exchanger
   (fuel flow the sink), an air-oil cooler (air flow with N1) and the nacelle; integrated with the
-  exact solution of the linear heat balance over the step;
+  exact solution of the linear heat balance over the step; a distressed bearing's heat
+  (extra_heat_btu_s, a malfunction) adds to the bearings';
 - the tank: oil held outside it (lines filled, oil in transit through sumps and gearbox, growing
   with the flow: gulping) lags its target, filling with the pump and draining back after
   shutdown; thermal expansion; consumption and leaks drain the inventory.
@@ -54,6 +55,7 @@ class OilInputs(NamedTuple):
     leak_qt_per_min: float = 0.0
     pump_health: float = 1.0      # 1 new, 0 no delivery
     filter_clog: float = 0.0      # 0 clean, 1 blocked
+    extra_heat_btu_s: float = 0.0  # a distressed bearing's heat into the oil (with the bearings')
 
 
 class OilOutputs(NamedTuple):
@@ -349,6 +351,8 @@ def _rates(p: OilParams, s: OilState, inp: OilInputs):
     q = (v * (p.hp_viscous_btu_s * n2 ** e + p.lp_viscous_btu_s * n1 ** e)
          + p.hp_windage_btu_s * n2 ** w + p.lp_windage_btu_s * n1 ** w
          + p.thrust_bearing_btu_s * thrust * n1)
+    if inp.extra_heat_btu_s > 0.0:            # a distressed bearing (malfunction)
+        q += inp.extra_heat_btu_s
     # sinks: fuel-oil exchanger (the burned fuel), air-oil cooler (fan air ~ N1), nacelle
     c_oil = x * p.c_oil_rated_btu_s_degR
     wf = inp.fuel_flow_pph if inp.fuel_flow_pph > 0.0 else 0.0

@@ -18,6 +18,21 @@ its supply (an air motor against the sleeve's friction: no motion below a stall 
 regulator above). The sleeve uncovers the cascades as it translates while its blocker doors
 close the duct; the fan's exit area and the share of the fan flow through the cascades follow
 from the two areas. The reversed share leaves forward at the cascades' efflux angle.
+
+Malfunctions (issue 14; ReverserInputs, neutral by default):
+- fails_deploy: the drive does not move the sleeve out; a stowed reverser's locks stay engaged
+  (a deploy command does nothing). An unlocked sleeve can still stow.
+- fails_stow: the sleeve will not move toward stowed: it stays where it is, unlocked (the EEC
+  keeps reverse idle, reverse_mode, and the forward idle hold).
+- unlock (uncommanded deploy): the locks release at once whatever the command and interlocks say
+  and cannot re-engage while the fault lasts. In flight the air loads pull the sleeve out toward
+  [uncommanded] air_load_position_norm at air_load_rate_per_s; the autostow pressurises the stow
+  side and holds it there (held partly out, not oscillating; a sleeve further out is driven back
+  to it). On the ground (no air load) the stow drive brings it home, where it cannot lock.
+  Cleared, the autostow stows and locks it.
+Whenever the sleeve is not stowed and locked, forward_idle_hold holds that engine at idle (an
+in-flight reversal gives no more than flight idle: 14 CFR 23.933, systems.md 2.1); autostow says
+the stow side is pressurised without a crew stow: unlocked in flight, or unlocked uncommanded.
 """
 
 from __future__ import annotations
@@ -37,6 +52,9 @@ class ReverserInputs(NamedTuple):
     throttle_at_idle: bool        # the forward thrust lever at idle
     actuator_supply_psid: float   # the pneumatic actuator's supply above ambient
     v0_ft_s: float                # true airspeed
+    fails_deploy: bool = False    # malfunctions (issue 14): the drive will not deploy
+    fails_stow: bool = False      # the sleeve will not move toward stowed
+    unlock: bool = False          # the locks released without command (uncommanded deploy)
 
 
 class ReverserOutputs(NamedTuple):
@@ -49,6 +67,8 @@ class ReverserOutputs(NamedTuple):
     forward_idle_hold: bool       # forward thrust held at idle (sleeve not stowed and locked)
     bypass_area_factor: float     # the fan stream's exit area relative to the clear nozzle
     effectiveness: float          # the reversed fan stream's forward share (0 when stowed)
+    autostow: bool = False        # the autostow drives the sleeve home (unlocked in flight, or
+                                  # unlocked without command)
 
 
 # ------------------------------------------------------------------------------------ data
@@ -89,6 +109,12 @@ class _Cascade:
 
 
 @dataclass(frozen=True, slots=True)
+class _Uncommanded:
+    air_load_position_norm: float = num(0.0, 1.0)
+    air_load_rate_per_s: float = num(0.01, 10.0)
+
+
+@dataclass(frozen=True, slots=True)
 class ReverserParams:
     reverse_idle_lever: float           # engine lever the EEC commands in reverse idle
     max_reverse_lever: float            # ... and in maximum reverse (the EEC's reverse limit)
@@ -104,6 +130,8 @@ class ReverserParams:
     effectiveness_high: float           # cos(efflux angle) * cascade loss, at speed
     full_effect_speed_ft_s: float
     rest_effect_frac: float
+    unlock_position_norm: float         # where the air loads hold an unlocked sleeve in flight
+    unlock_rate_per_s: float            # ... and how fast they pull it there
 
 
 def load_reverser(engine_dir: Path) -> ReverserParams | None:
@@ -117,6 +145,7 @@ def load_reverser(engine_dir: Path) -> ReverserParams | None:
     lk = load(_Locks, top.section("locks"))
     noz = load(_Nozzle, top.section("nozzle"))
     cas = load(_Cascade, top.section("cascade"))
+    unc = load(_Uncommanded, top.section("uncommanded"))
     top.finish()
     if eec.max_reverse_lever < eec.reverse_idle_lever:
         raise top.fail("eec.max_reverse_lever", "must not be below eec.reverse_idle_lever")
@@ -132,7 +161,8 @@ def load_reverser(engine_dir: Path) -> ReverserParams | None:
         lk.unlock_time_s, lk.relock_position_norm, lk.deployed_position_norm,
         noz.deployed_area_factor, noz.blocker_closure_exponent,
         math.cos(math.radians(cas.efflux_angle_deg)) * cas.loss_factor,
-        cas.full_effect_speed_ft_s, cas.rest_effect_frac)
+        cas.full_effect_speed_ft_s, cas.rest_effect_frac, unc.air_load_position_norm,
+        unc.air_load_rate_per_s)
 
 
 # ------------------------------------------------------------------------------------ state
@@ -179,10 +209,13 @@ def step(p: ReverserParams, s: ReverserState, inp: ReverserInputs,
     deploy = (inp.cmd_norm > 0.0 and inp.on_ground
               and (inp.throttle_at_idle or not locked))
     rate = sleeve_rate_per_s(p, inp.actuator_supply_psid)
+    unlock, fails_deploy, fails_stow = inp.unlock, inp.fails_deploy, inp.fails_stow
     move_s = dt_s
     if locked:
         move_s = 0.0
-        if not deploy:
+        if unlock:                              # the locks let go, uncommanded
+            locked, unlock_s, move_s = False, 0.0, dt_s
+        elif not deploy or fails_deploy:
             unlock_s = 0.0                      # locks spring back home
         elif rate > 0.0:                        # the lock pistons need air too
             unlock_s += dt_s
@@ -190,13 +223,25 @@ def step(p: ReverserParams, s: ReverserState, inp: ReverserInputs,
                 move_s = unlock_s - p.unlock_time_s     # the rest of the frame is travel
                 locked, unlock_s = False, 0.0
     if not locked:
-        dx = rate * move_s
-        if deploy:
-            x = x + dx if x + dx < 1.0 else 1.0
+        if unlock and not deploy:
+            # in flight the air loads against the autostow hold it part out; on the ground
+            # (no air load) the stow drive brings it home, where it cannot lock
+            target = 0.0 if inp.on_ground else p.unlock_position_norm
+            if x < target:
+                dx = p.unlock_rate_per_s * move_s
+                x = x + dx if x + dx < target else target
+            elif not fails_stow:
+                dx = rate * move_s
+                x = x - dx if x - dx > target else target
         else:
-            x = x - dx if x - dx > 0.0 else 0.0
-            if x < p.relock_position_norm:      # proximity sensor: stowed, locks engage
-                x, locked = 0.0, True
+            dx = rate * move_s
+            if deploy:
+                if not fails_deploy:
+                    x = x + dx if x + dx < 1.0 else 1.0
+            elif not fails_stow:
+                x = x - dx if x - dx > 0.0 else 0.0
+            if not deploy and not unlock and x < p.relock_position_norm:
+                x, locked = 0.0, True           # proximity sensor: stowed, locks engage
     deployed = x > p.deployed_position_norm
     power = 0.0
     if deploy and x >= p.power_interlock_position_norm:
@@ -205,7 +250,8 @@ def step(p: ReverserParams, s: ReverserState, inp: ReverserInputs,
     area = exit_area_factor(p, x)
     eff = effectiveness(p, inp.v0_ft_s) if x > 0.0 else 0.0
     out = ReverserOutputs(x, locked, deployed, not locked and not deployed, power,
-                          not locked, not locked, area, eff)
+                          not locked, not locked, area, eff,
+                          not locked and not deploy and (unlock or not inp.on_ground))
     return ReverserState(x, locked, unlock_s), out
 
 

@@ -29,6 +29,12 @@ The physics:
   natural convection) cooling one otherwise. Above the limit temperature the duty cycle is
   exceeded (latched until it cools below the reset temperature) and the torque falls with the
   excess temperature.
+- a start valve stuck open (issue 14) opens when commanded and will not close: past cut-out the
+  starter's clutch overruns and its turbine, unloaded, overspeeds on the duct's air. Above the
+  overspeed N2 the time at a normal start's air (the opening x duct pressure / the reference
+  pressure, accumulated over the steps; it restarts from zero when the condition lapses) reaches
+  [overspeed] time_s and the starter fails, latched: no torque from then on (as the
+  starter_failed input), ValveOutputs.starter_failed.
 """
 
 from __future__ import annotations
@@ -69,12 +75,15 @@ class ValveOutputs(NamedTuple):
     starter_temp_degR: float
     duty_exceeded: bool           # the starter is past its duty-cycle limit (torque suffers)
     torque_factor: float          # 1 normal; < 1 once overheated (applied to supply above ambient)
+    starter_failed: bool = False  # the starter burst from overspeed (latched in ValveState)
 
 
 class ValveState(NamedTuple):
     open_norm: float              # the valve's opening, 0..1
     temp_degR: float              # the starter's lumped (bearing and oil) temperature
     exceeded: bool                # duty-cycle limit exceeded (latched until reset_degR)
+    overspeed_s: float = 0.0      # time at a normal start's air above the overspeed N2
+    failed: bool = False          # the starter failed from overspeed (latched)
 
 
 # ------------------------------------------------------------------------------------ data
@@ -123,6 +132,12 @@ class StarterThermal:
 
 
 @dataclass(frozen=True, slots=True)
+class StarterOverspeed:
+    n2_pct: float = num(1.0, 150.0)                # above it an open valve overspeeds the starter
+    time_s: float = num(0.1, 3600.0)               # at a normal start's air, until it fails
+
+
+@dataclass(frozen=True, slots=True)
 class StartAirParams:
     apu: ApuSource
     ground_cart: CartSource
@@ -130,6 +145,7 @@ class StartAirParams:
     starter: StarterAir
     valve: ValveData
     thermal: StarterThermal
+    overspeed: StarterOverspeed
 
 
 def load_start_air(engine_dir: Path) -> StartAirParams:
@@ -144,7 +160,8 @@ def load_start_air(engine_dir: Path) -> StartAirParams:
                        load(CartSource, top.section("ground_cart")),
                        load(CrossBleedSource, top.section("cross_bleed")),
                        load(StarterAir, top.section("starter")),
-                       load(ValveData, top.section("valve")), th)
+                       load(ValveData, top.section("valve")), th,
+                       load(StarterOverspeed, top.section("overspeed")))
     top.finish()
     return p
 
@@ -204,7 +221,7 @@ def _torque_factor(th: StarterThermal, temp_degR: float, exceeded: bool) -> floa
 
 def step_valve(p: StartAirParams, state: ValveState, inp: ValveInputs, dt_s: float):
     """One step of the start valve (constant-rate travel; stuck_open: it opens but will not
-    close) and the starter's temperature and duty-cycle flag."""
+    close), the starter's temperature and duty-cycle flag, and its overspeed failure."""
     v = p.valve
     x = state.open_norm
     if inp.cmd_open:
@@ -221,7 +238,16 @@ def step_valve(p: StartAirParams, state: ValveState, inp: ValveInputs, dt_s: flo
         t_eq, tau = t_amb, th.cool_tau_s
     temp = t_eq + (state.temp_degR - t_eq) * math.exp(-dt_s / tau)
     exceeded = temp >= th.limit_degR or (state.exceeded and temp > th.reset_degR)
-    tf = 0.0 if inp.starter_failed else _torque_factor(th, temp, exceeded)
+    # overspeed: the valve open past cut-out drives the declutched, unloaded turbine
+    over_s, failed = state.overspeed_s, state.failed
+    if not failed:
+        os_ = p.overspeed
+        if x > 0.0 and duct > 0.0 and inp.n2_pct > os_.n2_pct:
+            over_s += dt_s * x * duct / p.starter.ref_psig
+            failed = over_s >= os_.time_s
+        else:
+            over_s = 0.0
+    tf = 0.0 if inp.starter_failed or failed else _torque_factor(th, temp, exceeded)
     supply = inp.pamb_psia + x * duct * tf
-    return (ValveState(x, temp, exceeded),
-            ValveOutputs(x, supply, temp, exceeded, tf))
+    return (ValveState(x, temp, exceeded, over_s, failed),
+            ValveOutputs(x, supply, temp, exceeded, tf, failed))
