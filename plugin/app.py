@@ -91,6 +91,8 @@ class FlightOptions:
     slow_hook: object = None           # test hook: (sim time s) -> extra seconds per AT step
     report: object = print             # where the propulsion's messages go (model choice)
     warn: object = print               # warnings (values out of range), said once each
+    malfunctions: tuple = ()           # (t_s, malfunctions.Command): submitted at that time
+    seed: int = 0                      # the malfunctions' noise (the same seed, the same flight)
 
 
 class Flight:
@@ -126,6 +128,8 @@ class Flight:
         self._aircraft = None
         self._wall0 = time.perf_counter()
         self._sim0 = self.t_s
+        self.scheduled = []                # (t_s, Command) still to submit, in time order
+        self.warn = print
 
     # ------------------------------------------------------------- set-up
     @classmethod
@@ -146,7 +150,10 @@ class Flight:
                               "(docs/ICD.md lists the plug-in's properties)")
         try:
             prop = Propulsion(list(inst.engine_types), list(inst.feed_tanks), model, budget,
-                              report=opts.report, slow_hook=opts.slow_hook, warn=opts.warn)
+                              report=opts.report, slow_hook=opts.slow_hook, warn=opts.warn,
+                              seed=opts.seed)
+            for _, cmd in opts.malfunctions:      # refused before the flight, not during it
+                prop.bus.check(cmd)
         except ValueError as exc:
             raise ConfigError(str(exc)) from None
         bridge = Bridge.load(script, data_root(), list(inst.feed_tanks), info, warn=opts.warn)
@@ -172,8 +179,24 @@ class Flight:
         except ValueError as exc:
             raise ConfigError(str(exc)) from None
         bridge.write(prop.outs, prop.codes(), prop.forces_lbf, prop.systems, prop.duct_psig)
-        return cls(script, inst, bridge, prop, opts.realtime, trimmed=trim, end_s=info.end_s,
-                   running_at_start=running)
+        flight = cls(script, inst, bridge, prop, opts.realtime, trimmed=trim,
+                     end_s=info.end_s, running_at_start=running)
+        flight.scheduled = sorted(opts.malfunctions, key=lambda tc: tc[0])
+        flight.warn = opts.warn
+        return flight
+
+    def _malfunction_commands(self, t_s: float) -> None:
+        """The runscript's malfunction properties that changed and the command line's commands
+        now due, to the bus (a refused one is said, and its property set back to 0)."""
+        prop = self.prop
+        for cmd in self.bridge.malfunction_commands(self.dt_s):
+            try:
+                prop.submit(cmd)
+            except ValueError as exc:
+                self.warn(f"t = {t_s:.2f} s: {cmd.id} on engine {cmd.engine}: {exc}; ignored")
+                self.bridge.mark_malfunction_refused(cmd)
+        while self.scheduled and self.scheduled[0][0] <= t_s + 1e-9:
+            prop.submit(self.scheduled.pop(0)[1])
 
     def add_sink(self, sink: "Sink") -> None:
         sink.begin(self)
@@ -190,10 +213,14 @@ class Flight:
         controls = b.all_controls()
         tanks = b.feed_contents()
         side = b.side()
+        self._malfunction_commands(t)
         t1 = time.perf_counter()
         left = prop.step(t, self.dt_s, amb, controls, tanks, side)
         t2 = time.perf_counter()
         b.write(prop.outs, prop.codes(), prop.forces_lbf, prop.systems, prop.duct_psig)
+        if prop.bus.changed:
+            b.write_malfunctions([{m: a.value for m, a in act.items()}
+                                  for act in prop.bus.active], prop.bus.masks)
         if left is not None:
             b.set_feed_contents(left)
         t3 = time.perf_counter()

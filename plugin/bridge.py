@@ -7,6 +7,7 @@ through the cached property nodes, never through property strings.
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import tempfile
@@ -19,6 +20,7 @@ from typing import Callable, NamedTuple
 from .config import ConfigError
 from .interfaces import PHASE_CODES
 from .interfaces import AircraftSide, Ambient, Controls
+from .malfunctions import Command, load_catalogue
 from .units import FT_PER_M, KT_PER_FT_S
 
 RUN = PHASE_CODES["run"]
@@ -35,7 +37,19 @@ ENGINE_COMMANDS = (
      "autostart armed: the starter switch starts the EEC's whole start sequence"),
     ("fcs/reverser-cmd-norm[{i}]", "in", "-", "0..1",
      "thrust reverser: 0 stowed; above 0 deploy; deployed, reverse idle (0) to maximum (1)"),
+    ("propulsion/engine[{i}]/fire-handle-cmd", "in", "-", "0/1",
+     "fire handle pulled: that engine's fuel and bleed shut off, its bottles armed"),
+    ("propulsion/engine[{i}]/fire-bottle-cmd", "in", "-", "0..2",
+     "fire bottles discharged into that engine's nacelle (0, 1 or 2; with the handle pulled)"),
 )
+# one per catalogue entry (engines/malfunctions.toml) and engine: severity 0..1, sensor mode 1..7
+# or loops 1..2; 0 clears. Written back by the plug-in when a malfunction ends by itself or is
+# cleared by another source, so it always says what is active
+MALFUNCTION = ("propulsion/engine[{i}]/malfunction/{id}", "in/out", "-", "0..1, mode",
+               "the malfunction's severity (or sensor mode, loop count); 0 clears")
+MALFUNCTION_MASK = ("propulsion/engine[{i}]/malfunctions-active", "out", "-", "bitmask",
+                    "the active malfunctions: bit k = catalogue entry k (engines/malfunctions.toml)")
+MALFUNCTION_POLL_S = 0.05     # the malfunction properties are read at the engine data bus rate
 # what the systems around each engine give (plugin/installed.py): true values first, then the
 # cockpit's (through the sensors), then the EICAS alerts (0/1)
 SYSTEM_OUTPUTS = (
@@ -81,6 +95,12 @@ SYSTEM_OUTPUTS = (
      "EGT above the limit in force (latched)"),
     ("propulsion/engine[{i}]/alert/autostart-fault", "out", "-", "0/1",
      "the autostart gave up"),
+    ("propulsion/engine[{i}]/alert/fire", "out", "-", "0/1",
+     "FIRE ENG: the nacelle's fire detection warns (dual-loop logic)"),
+    ("propulsion/engine[{i}]/alert/fire-loop-fault", "out", "-", "0/1",
+     "FIRE LOOP FAULT: a detector loop faulted (single-loop operation)"),
+    ("propulsion/engine[{i}]/alert/oil-chip", "out", "-", "0/1",
+     "debris on the magnetic chip detector"),
 )
 # the system outputs that change every frame (the rest change when the data bus samples them)
 SYS_REVERSER = [t[0] for t in SYSTEM_OUTPUTS].index("propulsion/engine[{i}]/reverser-position-norm")
@@ -181,6 +201,9 @@ def icd_names(n_engines: int, n_tanks: int = 64) -> set[str]:
              + (FORCE,)}
     names |= {p for p, *_ in FLIGHT_INPUTS + SIMULATION + AUTOPILOT + (DUCT,)}
     names |= {TANK[0].format(j=j) for j in range(n_tanks)}
+    ids = [e.id for e in load_catalogue().entries]
+    names |= {MALFUNCTION[0].format(i=i, id=m) for i in range(n_engines) for m in ids}
+    names |= {MALFUNCTION_MASK[0].format(i=i) for i in range(n_engines)}
     return names
 
 
@@ -272,6 +295,8 @@ class EngineNodes:
     set_running: object
     autostart: object
     reverser: object
+    fire_handle: object
+    fire_bottles: object
     outputs: tuple
     force: object
     system_outputs: tuple
@@ -302,6 +327,16 @@ class Bridge:
         for name, v in PNEUMATIC_DEFAULTS.items():
             for i in range(len(feed_tanks)):
                 node(name.format(i=i)).set_double_value(v)
+        # the malfunction properties: (engine, entry, node), read a slice per frame so that all
+        # are read every MALFUNCTION_POLL_S; what each last said
+        cat = load_catalogue()
+        self.mf_nodes = tuple((i, e, node(MALFUNCTION[0].format(i=i, id=e.id)))
+                              for i in range(len(feed_tanks)) for e in cat.entries)
+        self.mf_seen = [0.0] * len(self.mf_nodes)
+        self.mf_mask_nodes = tuple(node(MALFUNCTION_MASK[0].format(i=i))
+                                   for i in range(len(feed_tanks)))
+        self._mf_next = 0
+        self._mf_index = {(i, e.id): k for k, (i, e, _) in enumerate(self.mf_nodes)}
         self.apu_bleed = node(PNEUMATIC_INPUTS[0][0])
         self.ground_air = node(PNEUMATIC_INPUTS[1][0])
         self.duct = node(DUCT[0])
@@ -413,11 +448,14 @@ class Bridge:
 
     def _out_of_range(self, i: int, what: str, v: float, used: float) -> None:
         name = (ENGINE_COMMANDS[0][0] if what == "throttle" else
-                ENGINE_COMMANDS[-1][0] if what == "reverser" else
+                ENGINE_COMMANDS[6][0] if what == "reverser" else
+                ENGINE_COMMANDS[8][0] if what == "bottles" else
+                ENGINE_COMMANDS[7][0] if what == "fire-handle" else
                 ENGINE_COMMANDS[1 + SWITCH_NAMES.index(what)][0]).format(i=i)
         if self.warn is not None and name not in self._warned:
             self._warned.add(name)
-            rng = "0..1" if what in ("throttle", "reverser") else "0 or 1"
+            rng = "0..1" if what in ("throttle", "reverser") else \
+                "0, 1 or 2" if what == "bottles" else "0 or 1"
             self.warn(f"{name} = {v:g} is outside {rng}; used as {used:g}")
 
     def controls(self, i: int) -> Controls:
@@ -432,10 +470,51 @@ class Bridge:
             used = min(max(rv, 0.0), 1.0) if rv == rv else 0.0
             self._out_of_range(i, "reverser", rv, used)
             rv = used
+        fb = e.fire_bottles.get_double_value()
+        if fb != 0.0:
+            used = min(max(round(fb), 0), 2) if fb == fb else 0
+            if used != fb:
+                self._out_of_range(i, "bottles", fb, used)
+            fb = used
         return Controls(thr, self._switch(i, "cutoff", e.cutoff),
                         self._switch(i, "starter", e.starter),
                         self._switch(i, "ignition", e.ignition), rv,
-                        self._switch(i, "autostart", e.autostart))
+                        self._switch(i, "autostart", e.autostart),
+                        self._switch(i, "fire-handle", e.fire_handle), int(fb))
+
+    def malfunction_commands(self, dt_s: float) -> list[Command]:
+        """The malfunction properties that changed since last read (a slice of them each frame:
+        all of them every MALFUNCTION_POLL_S), as the bus's commands (source: runscript)."""
+        nodes = self.mf_nodes
+        per = max(1, math.ceil(len(nodes) * dt_s / MALFUNCTION_POLL_S))
+        k0 = self._mf_next
+        out = []
+        for k in range(k0, min(k0 + per, len(nodes))):
+            v = nodes[k][2].get_double_value()
+            if v != self.mf_seen[k]:
+                self.mf_seen[k] = v
+                i, e, _ = nodes[k]
+                out.append(Command("insert" if v != 0.0 else "clear", i, e.id, v, 0.0, 0.0,
+                                   "runscript"))
+        self._mf_next = 0 if k0 + per >= len(nodes) else k0 + per
+        return out
+
+    def mark_malfunction_refused(self, cmd: Command) -> None:
+        """A property value the bus refused: written back to what is active (0)."""
+        k = self._mf_index[(cmd.engine, cmd.id)]
+        self.mf_nodes[k][2].set_double_value(0.0)
+        self.mf_seen[k] = 0.0
+
+    def write_malfunctions(self, active: list[dict], masks: list[int]) -> None:
+        """What the bus has active, after a change (an entry that ended by itself, or a clear
+        from another source, shows as 0): active[i] = {id: value}."""
+        for k, (i, e, n) in enumerate(self.mf_nodes):
+            v = active[i].get(e.id, 0.0)
+            if v != self.mf_seen[k]:
+                n.set_double_value(v)
+                self.mf_seen[k] = v
+        for n, m in zip(self.mf_mask_nodes, masks):
+            n.set_double_value(float(m))
 
     def side(self) -> AircraftSide:
         """On the ground (any gear unit's weight on wheels), at rest, the pneumatic sources."""

@@ -24,8 +24,9 @@ import time
 from .atmosphere import engine_face
 from .engines import load_engine, systems_folder
 from .installed import InstalledEngine, alert_changes, load_systems
-from .interfaces import (AircraftSide, Ambient, Controls, EngineCommand, EngineInputs,
-                         EngineOutputs, FlightCondition, Loads, Supply, outputs)
+from .interfaces import (NO_EFFECTS, AircraftSide, Ambient, Controls, EngineCommand,
+                         EngineInputs, EngineOutputs, FlightCondition, Loads, Supply, outputs)
+from .malfunctions import Command, FrameContext, load_bus
 from .systems import start_air
 from .systems.indications import alert_text
 
@@ -47,7 +48,7 @@ class Propulsion:
 
     def __init__(self, engine_types: list[str], feed_tanks: list[int] | None = None,
                  model: str = "aerothermo", budget_ms: float | None = None, report=print,
-                 slow_hook=None, warn=None) -> None:
+                 slow_hook=None, warn=None, seed: int = 0) -> None:
         check_model_choice(model, budget_ms)
         n = len(engine_types)
         if feed_tanks is not None and len(feed_tanks) != n:
@@ -73,7 +74,13 @@ class Propulsion:
         self.model_codes = [MODEL_CODES[m] for m in self.active]
         self._faces()
         data = {t: load_systems(systems_folder(t), self.models[(t, need[0])]) for t in names}
-        self.installed = [InstalledEngine(data[t]) for t in engine_types]
+        self.installed = [InstalledEngine(data[t], noise_seed=i)
+                          for i, t in enumerate(engine_types)]
+        # malfunctions: every source submits to this bus (submit); the effects per engine
+        self.bus = load_bus(engine_types, {t: systems_folder(t) for t in names}, seed)
+        self.effects = [NO_EFFECTS] * n
+        self.pinned = [False] * n          # on its aerothermo model while it carries a fault
+        self.leaked_lbm = [0.0] * n        # fuel lost from the feed tanks by leaks
         self.duct_data = data[engine_types[0]].start_air   # one pneumatic manifold
         self.sys_states: list = [None] * n
         self.systems: list = [None] * n             # InstalledOutputs per engine
@@ -128,7 +135,7 @@ class Propulsion:
         last = self._commands[i]
         if last is None or last[1] is not m or last[0] != c:   # the crew moved something
             cmd = EngineCommand(m.lever_from_throttle(c.throttle_norm), c.starter, c.ignition,
-                                c.cutoff)
+                                c.cutoff or c.fire_handle)     # the handle shuts the fuel off
             self._commands[i] = (c, m, cmd)
         else:
             cmd = last[2]
@@ -211,10 +218,13 @@ class Propulsion:
             return [True] * self.n
         return [tank_lbm[self._tank_slot[i]] > 0.0 for i in range(self.n)]
 
-    def _duct(self, amb: Ambient, side: AircraftSide) -> float:
-        """The pneumatic duct from the sources open and the engines' last outputs."""
+    def _duct(self, amb: Ambient, side: AircraftSide, controls=None) -> float:
+        """The pneumatic duct from the sources open and the engines' last outputs (an engine
+        whose fire handle is pulled gives no bleed)."""
         n = self.n
         bleed = side.engine_bleed if side.engine_bleed is not None else (True,) * n
+        if controls is not None and any(c.fire_handle for c in controls):
+            bleed = tuple(b and not c.fire_handle for b, c in zip(bleed, controls))
         outs = self.outs
         psig, source, w_lbm_s = start_air.duct_supply(self.duct_data, start_air.DuctInputs(
             amb.pamb_psia, side.apu_bleed, side.ground_air, side.at_rest and side.on_ground,
@@ -239,10 +249,11 @@ class Propulsion:
         if self._duct_age_s >= DUCT_PERIOD_S or side != self._duct_side or any(
                 c.starter for c in controls) or any(
                 s.valve.valve_open_norm > 0.0 for s in self.systems):
-            self.duct_psig = self._duct(amb, side)   # a start draws on it: every frame
+            self.duct_psig = self._duct(amb, side, controls)   # a start draws: every frame
             self._duct_age_s = 0.0
             self._duct_side = side
         duct = self.duct_psig
+        effs = self._malfunctions(t_s, dt_s, controls)
         fcs = self._flight(amb)
         fuel = self._fuel_available(tank_lbm)
         left = list(tank_lbm) if tank_lbm is not None and self.feed_tanks is not None else None
@@ -261,7 +272,7 @@ class Propulsion:
             before = self.systems[i]
             self.states[i], self.sys_states[i], o, sysout, self.inputs[i] = \
                 self.installed[i].step(m, self.states[i], self.sys_states[i], inp, c,
-                                       self.outs[i], side, duct, dt_s)
+                                       self.outs[i], side, duct, dt_s, effs[i], t_s)
             if self.slow_hook is not None and self.active[i] == "aerothermo":
                 _busy(self.slow_hook(t_s))
             self.outs[i] = o
@@ -277,7 +288,58 @@ class Propulsion:
             else:
                 got = want
             self.burned_lbm[i] += got
+            leak = effs[i].systems.fuel_leak_pph
+            if leak > 0.0 and fuel[i]:            # lost upstream of the flowmeter
+                lost = leak / S_PER_H * dt_s
+                if left is not None:
+                    lost = min(left[self._tank_slot[i]], lost)
+                    left[self._tank_slot[i]] -= lost
+                self.leaked_lbm[i] += lost
         return left
+
+    # ------------------------------------------------------------- malfunctions
+    def submit(self, cmd: Command) -> None:
+        """A malfunction command from any source (ValueError when it cannot be carried out);
+        it acts from the next frame's engine step."""
+        self.bus.submit(cmd)
+
+    def _malfunctions(self, t_s: float, dt_s: float, controls: list[Controls]) -> list:
+        """The bus's effects for this frame; an engine that must carry a model fault runs on its
+        aerothermo model while it does (a TF engine is switched, with an event, and back)."""
+        bus = self.bus
+        if bus.idle():
+            bus.changed = False
+            return bus.effects
+        ctx = [FrameContext(o.n1_pct, o.n2_pct, o.lit, o.phase, o.fuel_flow_pph,
+                            c.throttle_norm, s.oil.pressure_psid)
+               for o, c, s in zip(self.outs, controls, self.systems)]
+        effs = bus.update(t_s, dt_s, ctx)
+        if bus.events:
+            self.events.extend(bus.events)
+            bus.events.clear()
+        for i, e in enumerate(effs):
+            model = e.acts_on_model
+            if model and self.active[i] == "tf" and not self.pinned[i]:
+                self._carry(i, "aerothermo", t_s, "to carry its malfunction")
+                self.pinned[i] = self.active[i] == "aerothermo"
+            elif not model and self.pinned[i]:
+                self.pinned[i] = False
+                if self.mode == "tf":
+                    self._carry(i, "tf", t_s, "its malfunctions no longer act on the model")
+        return effs
+
+    def _carry(self, i: int, to: str, t_s: float, why: str) -> None:
+        if self._tried_switch(i, to, t_s):
+            self.events.append((t_s, f"engine {i}: switched to its {to} model ({why})"))
+
+    def _tried_switch(self, i: int, to: str, t_s: float) -> bool:
+        """switch(), said as an event when it cannot be done (the engine stays)."""
+        try:
+            self.switch(i, to)
+        except (RuntimeError, ValueError, ZeroDivisionError, OverflowError) as exc:
+            self.events.append((t_s, f"engine {i}: switch to {to} failed ({exc}); stays"))
+            return False
+        return True
 
     def _system_events(self, t_s: float, i: int, before, now) -> None:
         """Alerts set and cleared, the autostart's messages, the starter's duty cycle."""
@@ -286,6 +348,18 @@ class Propulsion:
         if now.autostart is not None and now.autostart is not before.autostart \
                 and now.autostart.event:
             self.events.append((t_s, f"engine {i}: autostart: {now.autostart.event}"))
+        if now.eec_alternate != before.eec_alternate:
+            self.events.append((t_s, f"engine {i}: EEC " + (
+                "alternate mode: N1 governor lost, governing N2 on the lever's schedule"
+                if now.eec_alternate else "normal mode: N1 governor restored")))
+        if now.valve.starter_failed != before.valve.starter_failed:
+            self.events.append((t_s, f"engine {i}: starter " + (
+                "failed (overspeed: the start valve stayed open)" if now.valve.starter_failed
+                else "serviceable again")))
+        if now.fire is not None and before.fire is not None \
+                and now.fire.burning != before.fire.burning:
+            self.events.append((t_s, f"engine {i}: nacelle fire "
+                                     + ("burning" if now.fire.burning else "out")))
         if now.valve.duty_exceeded != before.valve.duty_exceeded:
             self.events.append((t_s, f"engine {i}: starter " + (
                 "past its duty-cycle limit: torque reduced until it cools"
@@ -314,9 +388,9 @@ class Propulsion:
                     self.under_s += dt_s
                 else:
                     self.under_s = 0.0
-        if self.over_s >= DEMOTE_AFTER_S and "aerothermo" in self.active:
-            i = self.n - 1 - self.active[::-1].index("aerothermo")
-            self._switch(i, "tf", t_s, engine_cost_s)
+        free = [i for i in range(self.n) if self.active[i] == "aerothermo" and not self.pinned[i]]
+        if self.over_s >= DEMOTE_AFTER_S and free:
+            self._switch(free[-1], "tf", t_s, engine_cost_s)   # not one carrying a fault
             self.over_s = 0.0
         elif self.under_s >= PROMOTE_AFTER_S and "tf" in self.active:
             self._switch(i=self.active.index("tf"), to="aerothermo", t_s=t_s,
@@ -324,10 +398,7 @@ class Propulsion:
             self.under_s = 0.0
 
     def _switch(self, i: int, to: str, t_s: float, cost_s: float) -> None:
-        try:
-            self.switch(i, to)
-        except (RuntimeError, ValueError, ZeroDivisionError, OverflowError) as exc:
-            self.events.append((t_s, f"engine {i}: switch to {to} failed ({exc}); stays"))
+        if not self._tried_switch(i, to, t_s):
             return
         why = "sustained overrun" if to == "tf" else "margin regained"
         self.events.append((t_s, f"engine {i}: {'demoted' if to == 'tf' else 'promoted'} to "

@@ -54,7 +54,7 @@ class EngineRow(NamedTuple):
 
 ENGINE_SERIES = EngineRow._fields
 ALERTS = Alerts._fields
-ENGINE_STATES = ("regime", "autostart") + tuple(f"alert/{a}" for a in ALERTS)
+ENGINE_STATES = ("regime", "autostart", "malfunctions") + tuple(f"alert/{a}" for a in ALERTS)
 AIRCRAFT_SERIES = ("altitude_ft", "cas_kt", "heading_deg", "yaw_rate_dps", "fuel_lbs",
                    "duct_pressure_psig")
 ENGINE_COLOURS = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40))
@@ -78,11 +78,12 @@ def engine_row(o, model_code: int, systems) -> EngineRow:
         vib_n2=ind.vibration_n2, ind_egt_max_degC=_degC(ind.egt_max_degR))
 
 
-def engine_states(o, systems) -> tuple:
+def engine_states(o, systems, malfunctions: str = "") -> tuple:
     """One engine's states in ENGINE_STATES order: the regime's name, the autostart's state ("" no
-    autostart fitted) and per alert its name while it is on, "" (no state: a gap) while off."""
+    autostart fitted), the active malfunctions (id=value+..., "" none) and per alert its name
+    while it is on, "" (no state: a gap) while off."""
     auto = systems.autostart
-    return (o.phase, "" if auto is None else auto.state,
+    return (o.phase, "" if auto is None else auto.state, malfunctions,
             *(name if on else "" for name, on in zip(ALERTS, systems.alerts)))
 
 
@@ -91,7 +92,7 @@ alert_label = alert_text     # an alert's lane is labelled as its events spell i
 
 
 AMBER, RED, GREEN = (255, 176, 0), (230, 30, 30), (40, 200, 60)
-ALERT_COLOURS = {"egt_exceedance": RED, "reverser_deployed": GREEN}    # the rest: amber cautions
+ALERT_COLOURS = {"egt_exceedance": RED, "fire": RED, "reverser_deployed": GREEN}    # the rest: amber cautions
 PHASE_COLOURS = {"off": (110, 110, 110), "crank": (0, 170, 255), "lightoff": (255, 176, 0),
                  "start": (240, 230, 60), "run": (40, 200, 60), "windmill": (190, 80, 230),
                  "rundown": (160, 120, 70)}
@@ -182,8 +183,9 @@ def blueprint(n_engines: int):
         rrb.Vertical(*(row(*r) for r in SECONDARY), name="secondary"),
         row_shares=[1.5 * len(PRIMARY), len(SECONDARY)], name="EICAS")
     lanes = rrb.StateTimelineView(
-        name="regime and autostart", origin="/engines", time_view=link,
-        contents=[f"/engines/{i}/{k}" for i in range(n_engines) for k in ("regime", "autostart")])
+        name="regime, autostart, malfunctions", origin="/engines", time_view=link,
+        contents=[f"/engines/{i}/{k}" for i in range(n_engines)
+                  for k in ("regime", "autostart", "malfunctions")])
     systems = rrb.Vertical(
         *(row(*r, legend=rrb.PlotLegend(rrb.components.Corner2D.LeftTop)) for r in SYSTEMS),
         lanes, row_shares=[1.0] * len(SYSTEMS) + [2.0], name="engine systems")
@@ -398,7 +400,9 @@ class RecordingSink(Sink):
             return
         prop = flight.prop
         rows = [engine_row(o, m, s) for o, m, s in zip(prop.outs, prop.model_codes, prop.systems)]
-        states = [engine_states(o, s) for o, s in zip(prop.outs, prop.systems)]
+        bus = prop.bus
+        states = [engine_states(o, s, bus.active_text(i) if bus.active[i] else "")
+                  for i, (o, s) in enumerate(zip(prop.outs, prop.systems))]
         vg, vc, h, psi, r, _w, fuel = flight.aircraft()
         self.rec.frame(flight.t_s, rows, (h, vc, psi, r * 57.29577951308232, fuel,
                                           prop.duct_psig), states)

@@ -247,7 +247,7 @@ def test_blueprint_is_stored_as_an_eicas_page(flight):
     views = re.findall(r"┆ \[(\w+)\]\s*┆ \[([^\]]+)\]\s*┆ \[(/[^\]]*)\]", out)
     expect = [("TimeSeries", f"{title} eng {i}", f"/engines/{i}")
               for title in EICAS_ROWS + SYSTEM_ROWS for i in range(N)]
-    expect += [("StateTimeline", "regime and autostart", "/engines")]
+    expect += [("StateTimeline", "regime, autostart, malfunctions", "/engines")]
     expect += [("StateTimeline", f"alerts eng {i}", f"/engines/{i}/alert") for i in range(N)]
     expect += [("TimeSeries", title, "/aircraft") for title in AIRCRAFT_VIEWS]
     expect += [("TimeSeries", "frame cost us", "/frame")] + [("TextLog", "events", "/events")] * 2
@@ -290,8 +290,10 @@ class FakeFlight:
         self.running_at_start = [False] * N
         self.controls = [SimpleNamespace(throttle_norm=0.0)] * N
         self.trimmed = False
+        from plugin.malfunctions import load_bus
+        bus = load_bus(["cf6-class"] * N, {"cf6-class": ROOT / "engines" / "cf6-class"})
         self.prop = SimpleNamespace(outs=[], model_codes=[model_code(i) for i in range(N)],
-                                    systems=[], duct_psig=0.0)
+                                    systems=[], duct_psig=0.0, bus=bus)
         self.set(0)
 
     def set(self, k):
@@ -302,6 +304,11 @@ class FakeFlight:
         self.t_s = k / 120.0
         self.frames = k
         self.events = [(self.t_s, "engine 0: OIL PRESSURE LOW cleared")] if k == 8 else []
+        if k == 12:                                   # a malfunction on engine 1 from frame 12
+            from plugin.malfunctions import FrameContext, insert
+            self.prop.bus.submit(insert(1, "oil-filter-clog", 0.5))
+            self.prop.bus.update(self.t_s, 1 / 120.0,
+                                 [FrameContext(20, 60, True, "run", 900, 0, 30)] * N)
 
     def aircraft(self):
         return (0.0, 120.0, 15.0, 270.0, 0.01, 0.0, 30000.0)     # vg, vc, h, psi, r, w, fuel
@@ -326,3 +333,7 @@ def test_recording_sink_records_the_systems_and_the_duct_of_a_flight(tmp_path):
     assert oil == pytest.approx([engine_at(2, k)[1].oil.pressure_psid for k in range(4, 41, 4)])
     texts = " ".join(str(v[0]) for v in df["/events:TextLog:text"] if present(v))
     assert "OIL PRESSURE LOW cleared" in texts and "engine 3: at rest (off)" in texts
+    lane = [(t, str(v[0])) for t, v in zip(times, df["/engines/1/malfunctions:StateChange:state"])
+            if present(v)]
+    assert ("oil-filter-clog=0.5" in [v for _, v in lane]
+            and min(t for t, v in lane if v == "oil-filter-clog=0.5") == round(12 / 120.0, 6))

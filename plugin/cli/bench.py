@@ -165,19 +165,30 @@ BENCH_SCRIPT = """<?xml version="1.0"?>
 LAYERS = ("bridge_s", "engines_s", "rest_s", "jsbsim_s")
 
 
+# a set of active malfunctions, one of each kind of work per engine: a health change on the
+# model (hpc-deterioration), per-frame noise on the fuel (fuel-flow-fluctuation), a failed sensor
+# feeding the EEC (sensor-egt stuck) with an oil fault, and the fire detection (engine-fire)
+BENCH_MALFUNCTIONS = ((0, "hpc-deterioration", 0.5), (1, "fuel-flow-fluctuation", 0.5),
+                      (2, "sensor-egt", 2.0), (2, "oil-filter-clog", 0.5), (3, "engine-fire", 0.3))
+
+
 def plugin_frame(steps: int, repeats: int, record: bool = False,
-                 model: str = "aerothermo") -> tuple[list[float], dict]:
+                 model: str = "aerothermo",
+                 malfunctions: tuple = ()) -> tuple[list[float], dict]:
     """fly's own frame (plugin/app.py) for the B747P on the runway at take-off throttle, with
-    the recording at fly's default rate to a temporary file when `record`: µs per frame of each
-    repeat, and the median µs per frame of each layer over all timed frames."""
+    the recording at fly's default rate to a temporary file when `record`, and these
+    malfunctions (engine, id, value) active from the start: µs per frame of each repeat, and the
+    median µs per frame of each layer over all timed frames."""
     import tempfile
     from pathlib import Path
     from ..app import Flight, FlightOptions
+    from ..malfunctions import insert
     with tempfile.TemporaryDirectory() as tmp:
         script = Path(tmp) / "bench.xml"
         script.write_text(BENCH_SCRIPT)
-        flight = Flight.open(script, FlightOptions(model=model, report=lambda m: None,
-                                                   warn=lambda m: None))
+        flight = Flight.open(script, FlightOptions(
+            model=model, report=lambda m: None, warn=lambda m: None,
+            malfunctions=tuple((0.0, insert(i, mid, v)) for i, mid, v in malfunctions)))
         if record:
             from ..telemetry import RecordingSink
             flight.add_sink(RecordingSink(Path(tmp) / "bench.rrd", flight.prop.n))
@@ -249,6 +260,7 @@ def main(args) -> int:
     us_at, layers_at = plugin_frame(args.steps, repeats)
     us_rec, _ = plugin_frame(args.steps, repeats, record=True)
     us_tf, layers_tf = plugin_frame(args.steps, repeats, model="tf")
+    us_mf, layers_mf = plugin_frame(args.steps, repeats, malfunctions=BENCH_MALFUNCTIONS)
     frame, frame_rec, frame_tf = (statistics.median(v) for v in (us_at, us_rec, us_tf))
     engines = {}
     infos = {}
@@ -265,6 +277,9 @@ def main(args) -> int:
               "frame_us": {"aerothermo": frame, "tf": frame_tf},
               "frame_layers_us": {"aerothermo": layers_at, "tf": layers_tf},
               "frame_recording_us": frame_rec,
+              "frame_malfunctions_us": statistics.median(us_mf),
+              "frame_malfunctions_layers_us": layers_mf,
+              "malfunctions": [list(m) for m in BENCH_MALFUNCTIONS],
               "recording_overhead_pct": 100.0 * (frame_rec / frame - 1.0),
               "engine_step_us": engines, "engine_details": infos,
               "systems_four_engines_us": systems_cost(args.steps, repeats)}
@@ -290,6 +305,11 @@ def print_table(result: dict) -> None:
           "noise is about 10 %)")
     print(f"  B747P frame, four cf6-class TF engines:          {frame_tf:8.1f} us "
           f"{frame_tf / stock:6.1f} x")
+    fm = result["frame_malfunctions_us"]
+    lm, la = result["frame_malfunctions_layers_us"], result["frame_layers_us"]["aerothermo"]
+    print(f"  aerothermo frame with malfunctions active:       {fm:8.1f} us {fm / stock:6.1f} x"
+          f"   ({fm - frame:+.1f} us; engines layer {lm['engines'] - la['engines']:+.1f} us: "
+          + ", ".join(f"engine {i} {m} {v:g}" for i, m, v in result["malfunctions"]) + ")")
     for model, lay in result["frame_layers_us"].items():
         print(f"    {model} frame per layer (medians, us): " + ", ".join(
             f"{k} {v:.1f}" for k, v in lay.items())

@@ -6,16 +6,14 @@ import csv
 import math
 import sys
 import time
-from dataclasses import dataclass
 
 from ..atmosphere import flight_condition
 from ..bridge import SYSTEM_OUTPUTS, system_output_values
 from ..engines import load_engine, systems_folder
-from ..installed import InstalledEngine, load_systems
 from ..propulsion import check_model_choice
-from ..interfaces import (AircraftSide, Controls, EngineInputs, engine_inputs, outputs,
-                          with_command, with_lever)
-from ..systems import start_air
+from ..interfaces import EngineInputs, engine_inputs, outputs, with_command, with_lever
+from ..malfunctions import MODEL_ENTRIES, load_bus
+from ..rig import MF_PREFIX, Event, Rig, mf_command
 from ..systems.reverser import load_reverser
 from ..units import T_SL_DEGR, P_SL_PSIA, degR_to_degC
 from .common import UsageError, Warnings, fmt, guarded
@@ -25,9 +23,9 @@ COMMON_COLUMNS = ("time_s", "pla", "throttle_norm", "phase", "n1_pct", "n2_pct",
                   "fuel_flow_pph", "egt_degR", "tsfc_lbm_lbf_h", "p2_psia", "t2_degR",
                   "pamb_psia")
 KEYS = ("pla", "throttle", "bleed", "offtake", "cutoff", "starter", "ignition", "start_air_psia",
-        "reverser", "autostart", "apu_bleed", "ground_air")
-SWITCHES = ("cutoff", "starter", "ignition", "autostart", "apu_bleed", "ground_air")
-SIDE_KEYS = ("reverser", "autostart", "apu_bleed", "ground_air")   # the installation's controls
+        "reverser", "autostart", "apu_bleed", "ground_air", "fire_handle", "fire_bottles")
+SWITCHES = ("cutoff", "starter", "ignition", "autostart", "apu_bleed", "ground_air",
+            "fire_handle")
 # the systems' columns: the ICD's names (plugin/bridge.py SYSTEM_OUTPUTS), '-' written '_',
 # indicated values as ind_<name>, alerts as alert_<name>; then the duct
 _RENAMES = {"reverser_position_norm": "reverser_pos", "ind_vibration_n1": "vib_n1",
@@ -79,13 +77,6 @@ def add_parser(sub) -> None:
     ap.set_defaults(func=guarded(run))
 
 
-@dataclass(frozen=True, slots=True)
-class Event:
-    time_s: float
-    key: str
-    value: float
-
-
 def parse_events(groups: list[list[str]]) -> list[Event]:
     events = []
     for g in groups:
@@ -99,9 +90,9 @@ def parse_events(groups: list[list[str]]) -> list[Event]:
             raise UsageError(f"--at {g[0]}: give at least one KEY=VALUE")
         for kv in g[1:]:
             key, sep, val = kv.partition("=")
-            if not sep or key not in KEYS:
+            if not sep or (key not in KEYS and not key.startswith(MF_PREFIX)):
                 raise UsageError(f"--at {g[0]}: '{kv}' is not KEY=VALUE with KEY one of "
-                                 + ", ".join(KEYS))
+                                 + ", ".join(KEYS) + ", mf.<malfunction id>")
             try:
                 v = float(val)
             except ValueError:
@@ -137,29 +128,14 @@ def ambient_inputs(args, model) -> tuple[EngineInputs, str]:
          f"T2 {fc.t2_degR:.2f} degR, Pamb {fc.pamb_psia:.3f} psia")
 
 
-def apply(model, inp: EngineInputs, ev: Event, warn) -> EngineInputs:
-    if ev.key == "pla":
-        return with_lever(inp, ev.value)
-    if ev.key == "throttle":
-        v = min(max(ev.value, 0.0), 1.0)
-        if v != ev.value:
-            warn(f"throttle = {ev.value:g} is outside 0..1; set to {v:g}")
-        return with_lever(inp, model.lever_from_throttle(v))
-    if ev.key == "bleed":
-        return inp._replace(loads=inp.loads._replace(bleed_frac=ev.value))
-    if ev.key == "offtake":
-        return inp._replace(loads=inp.loads._replace(offtake_hp=ev.value))
-    if ev.key == "start_air_psia":
-        return inp._replace(supply=inp.supply._replace(start_air_psia=ev.value))
-    return with_command(inp, **{ev.key: ev.value != 0.0})      # the switches
-
-
 def columns(model) -> tuple[str, ...]:
-    return COMMON_COLUMNS + tuple(model.extra_columns) + SYSTEM_COLUMNS
+    return COMMON_COLUMNS + tuple(model.extra_columns) + SYSTEM_COLUMNS + ("malfunctions",)
 
 
-def row(model, t: float, inp: EngineInputs, o, sysout, duct_psig: float) -> list:
-    """One CSV row: the common outputs, the model's own detail columns, then the systems'."""
+def row(model, t: float, inp: EngineInputs, o, sysout, duct_psig: float,
+        malfunctions: str = "") -> list:
+    """One CSV row: the common outputs, the model's own detail columns, then the systems', then
+    the active malfunctions."""
     lever = inp.command.lever
     fc = inp.flight
     return [t, lever, model.throttle_from_lever(lever), o.phase, o.n1_pct, o.n2_pct,
@@ -167,56 +143,7 @@ def row(model, t: float, inp: EngineInputs, o, sysout, duct_psig: float) -> list
             fc.pamb_psia] + [getattr(o.detail, c) for c in model.extra_columns] \
         + list(system_output_values(sysout)) + [
             duct_psig, degR_to_degC(sysout.valve.starter_temp_degR),
-            1.0 if sysout.valve.duty_exceeded else 0.0]
-
-
-class Installation:
-    """The one engine's systems, its installation's controls (reverser, autostart, pneumatic
-    sources) and the aircraft's side (on the ground or not) for the engine command line."""
-
-    def __init__(self, engine: str, model, on_ground: bool) -> None:
-        self.eng = InstalledEngine(load_systems(systems_folder(engine), model))
-        self.vals = {"reverser": 0.0, "autostart": 0.0, "apu_bleed": 1.0, "ground_air": 0.0}
-        self.on_ground = on_ground
-        self.state = None
-        self.last = None
-        self.duct_psig = 0.0
-
-    def apply(self, ev: Event) -> None:
-        self.vals[ev.key] = ev.value
-
-    def side(self, inp: EngineInputs) -> AircraftSide:
-        v = self.vals
-        at_rest = self.on_ground and inp.flight.v0_ft_s < 3.4
-        return AircraftSide(self.on_ground, at_rest, v["apu_bleed"] != 0.0,
-                            v["ground_air"] != 0.0, (False,))
-
-    def controls(self, model, inp: EngineInputs) -> Controls:
-        c = inp.command
-        return Controls(model.throttle_from_lever(c.lever), c.cutoff, c.starter, c.ignition,
-                        self.vals["reverser"], self.vals["autostart"] != 0.0)
-
-    def start(self, o, inp: EngineInputs, running: bool) -> None:
-        self.state = self.eng.initial_state(o, inp, self.side(inp), running)
-        self.last = o
-        self.duct_psig = self._duct(inp)
-
-    def _duct(self, inp: EngineInputs) -> float:
-        side = self.side(inp)
-        data = self.eng.s.start_air
-        return start_air.duct_pressure_psig(data, start_air.DuctInputs(
-            inp.flight.pamb_psia, side.apu_bleed, side.ground_air, side.at_rest, (False,),
-            (self.last.p3_psia,), (False,), self.state.out.valve.valve_open_norm))
-
-    def step(self, model, mstate, inp: EngineInputs, dt: float):
-        self.duct_psig = duct = self._duct(inp)
-        if inp.supply.start_air_psia is not None:
-            self.duct_psig = inp.supply.start_air_psia - inp.flight.pamb_psia
-        mstate, self.state, o, sysout, used = self.eng.step(
-            model, mstate, self.state, inp, self.controls(model, inp), self.last,
-            self.side(inp), duct, dt)
-        self.last = o
-        return mstate, o, sysout, used
+            1.0 if sysout.valve.duty_exceeded else 0.0, malfunctions]
 
 
 def tsfc(o) -> float:
@@ -256,6 +183,9 @@ def run(args) -> int:
         if ev.key == "autostart" and ev.value != 0.0 and not low_speed:
             raise UsageError(f"--at {ev.time_s:g} autostart=1: {model.p.name} has no "
                              "low-speed data (lowspeed.toml): no start to run")
+        if ev.key == "fire_bottles" and ev.value not in (0.0, 1.0, 2.0):
+            raise UsageError(f"--at {ev.time_s:g} fire_bottles={ev.value:g}: 0, 1 or 2 bottles "
+                             "discharged")
         if ev.key == "reverser" and not 0.0 <= ev.value <= 1.0:
             raise UsageError(f"--at {ev.time_s:g} reverser={ev.value:g}: the reverser command "
                              "is 0 (stowed) to 1 (maximum reverse)")
@@ -266,6 +196,7 @@ def run(args) -> int:
                 and not low_speed:
             raise UsageError(f"--at {ev.time_s:g} {ev.key}={ev.value:g}: {model.p.name} has no "
                              "low-speed data (lowspeed.toml): no start, shutdown or windmill")
+    _check_malfunctions(args, events)
     base, where = ambient_inputs(args, model)
     if args.model == "auto":
         from ..propulsion import Propulsion
@@ -283,15 +214,12 @@ def run(args) -> int:
     lever0 = model.lever_range[0] if args.init == "off" else model.lever_default
     inp = with_command(base, lever=lever0, cutoff=args.init == "off")
     on_ground = (inp.flight.mach == 0.0) if args.on_ground is None else bool(args.on_ground)
-    inst = Installation(args.engine, model, on_ground)
+    inst = Rig(args.engine, model, on_ground)
     # events at or before the first step's start set the initial condition
     pending = list(events)
     while pending and pending[0].time_s - dt / 2 <= 0.0:
         ev = pending.pop(0)
-        if ev.key in SIDE_KEYS:
-            inst.apply(ev)
-        else:
-            inp = apply(model, inp, ev, warn)
+        inp = inst.event(model, inp, ev, warn)
     inp = clamp(model, inp, warn)
     try:
         if args.init == "time0":
@@ -338,18 +266,16 @@ def run(args) -> int:
         changed = False
         while pending and pending[0].time_s - dt / 2 <= t_start + 1e-12:
             ev = pending.pop(0)
-            if ev.key in SIDE_KEYS:
-                inst.apply(ev)
-            else:
-                inp = apply(model, inp, ev, warn)
-                changed = True
+            new = inst.event(model, inp, ev, warn)
+            changed = changed or new is not inp
+            inp = new
         if changed:
             inp = clamp(model, inp, warn)
         state, out, sysout, used = inst.step(model, state, inp, dt)
         peak_n = max(peak_n, out.n1_pct)
         if writer is not None and k % args.every == 0:
             writer.writerow([fmt(v) for v in row(model, k * dt, used, out, sysout,
-                                                 inst.duct_psig)])
+                                                 inst.duct_psig, inst.bus.active_text(0))])
         if progress_every and k % progress_every == 0:
             print(f"  {100 * k // n_steps:3d} %  t = {k * dt:.1f} s", file=sys.stderr)
     wall = time.perf_counter() - wall0
@@ -357,6 +283,25 @@ def run(args) -> int:
         sink.close()
     summary(report, model, where, dt, n_steps, wall, first, out, peak_n, args.csv)
     return 0
+
+
+def _check_malfunctions(args, events: list[Event]) -> None:
+    """Every mf.<id> key names an entry this engine has, with a value it takes; the TF model
+    does not carry malfunctions that act on the engine model."""
+    mf = [e for e in events if e.key.startswith(MF_PREFIX)]
+    if not mf:
+        return
+    bus = load_bus([args.engine], {args.engine: systems_folder(args.engine)})
+    for ev in mf:
+        try:
+            bus.check(mf_command(ev))
+        except ValueError as exc:
+            raise UsageError(f"--at {ev.time_s:g} {ev.key}={ev.value:g}: {exc}") from None
+        mid = ev.key[len(MF_PREFIX):]
+        if args.model == "tf" and mid in MODEL_ENTRIES and ev.value != 0.0:
+            raise UsageError(f"--at {ev.time_s:g} {ev.key}: {mid} acts on the engine model; the "
+                             "TF model does not carry it (in flight the propulsion moves such "
+                             "an engine to its aerothermo model): use --model aerothermo")
 
 
 def clamp(model, inp: EngineInputs, warn) -> EngineInputs:

@@ -22,6 +22,7 @@ from ..units import degR_to_degC
 from .common import UsageError, Warnings, fmt, guarded
 
 PROGRESS_WALL_S = 5.0          # off a terminal: a progress line this often
+MALFUNCTION_COLUMN = ("propulsion/engine[{i}]/malfunctions",)   # the CSV's: id=value+...
 
 
 def add_parser(sub) -> None:
@@ -49,8 +50,47 @@ def add_parser(sub) -> None:
                     help="record every Nth frame (1 or more; default 4: 30 Hz at JSBSim's 120 Hz)")
     ap.add_argument("--trim", action="store_true",
                     help="trim for level flight at the (airborne) initial condition")
+    ap.add_argument("--malfunction", action="append", default=[], metavar="T:ENGINE:ID[:VALUE[:RAMP_S]]",
+                    help="insert malfunction ID (engines/malfunctions.toml) at simulation time T s "
+                         "on ENGINE (0..3, or all); VALUE: severity 0..1 (0 clears), sensor mode "
+                         "1..7 or fire-detector loops 1..2 (default 1); RAMP_S: the severity's "
+                         "ramp time (default 0). Repeatable")
+    ap.add_argument("--seed", type=int, default=0,
+                    help="the malfunctions' noise seed (the same seed flies the same flight)")
     ap.add_argument("--quiet", action="store_true")
     ap.set_defaults(func=guarded(run))
+
+
+def parse_malfunction(text: str):
+    """T:ENGINE:ID[:VALUE[:RAMP_S]] -> (t_s, Command); UsageError naming what is wrong."""
+    from ..malfunctions import Command
+    parts = text.split(":")
+    if not 3 <= len(parts) <= 5:
+        raise UsageError(f"--malfunction {text}: expected T:ENGINE:ID[:VALUE[:RAMP_S]]")
+    try:
+        t = float(parts[0])
+    except ValueError:
+        raise UsageError(f"--malfunction {text}: time {parts[0]!r} is not a number") from None
+    if not (t >= 0.0 and t < float("inf")):
+        raise UsageError(f"--malfunction {text}: time {parts[0]} must be 0 or more")
+    if parts[1] == "all":
+        eng = -1
+    else:
+        try:
+            eng = int(parts[1])
+        except ValueError:
+            raise UsageError(f"--malfunction {text}: engine {parts[1]!r}: a number from 0, or "
+                             "all") from None
+    nums = []
+    for name, v in zip(("value", "ramp"), parts[3:]):
+        try:
+            nums.append(float(v))
+        except ValueError:
+            raise UsageError(f"--malfunction {text}: {name} {v!r} is not a number") from None
+    value = nums[0] if nums else 1.0
+    ramp = nums[1] if len(nums) > 1 else 0.0
+    return t, Command("insert" if value != 0.0 else "clear", eng, parts[2], value, 0.0, ramp,
+                      "command line")
 
 
 class CsvSink(Sink):
@@ -61,7 +101,8 @@ class CsvSink(Sink):
         self.every = every
         self.writer = csv.writer(stream, lineterminator="\n")
         self.writer.writerow(["time_s"] + [p.format(i=i) for i in range(n_engines)
-                                           for p, *_ in ENGINE_OUTPUTS + SYSTEM_OUTPUTS]
+                                           for p, *_ in ENGINE_OUTPUTS + SYSTEM_OUTPUTS
+                                           + (MALFUNCTION_COLUMN,)]
                              + list(AIRCRAFT_OUTPUTS) + ["fuel_total_lbs", DUCT[0]])
 
     def frame(self, flight) -> None:
@@ -69,9 +110,10 @@ class CsvSink(Sink):
             return
         row = [flight.t_s]
         prop = flight.prop
-        for o, m, s in zip(prop.outs, prop.codes(), prop.systems):
+        for i, (o, m, s) in enumerate(zip(prop.outs, prop.codes(), prop.systems)):
             row += engine_output_values(o, m)
             row += system_output_values(s)
+            row.append(prop.bus.active_text(i))
         self.writer.writerow([fmt(v) for v in row + list(flight.aircraft()) + [prop.duct_psig]])
 
     def close(self) -> None:
@@ -148,9 +190,11 @@ def run(args) -> int:
     if args.test_slow_after is not None:
         after, extra = args.test_slow_after, args.test_slow_us * 1e-6
         slow = lambda t: extra if t >= after else 0.0     # noqa: E731
+    mfs = tuple(parse_malfunction(m) for m in args.malfunction)
     opts = FlightOptions(model=args.model, budget_ms=args.budget_ms, trim=args.trim,
                          realtime=args.realtime, slow_hook=slow,
-                         report=lambda m: print(m, file=sys.stderr), warn=warn)
+                         report=lambda m: print(m, file=sys.stderr), warn=warn,
+                         malfunctions=mfs, seed=args.seed)
     try:
         model_choice(args.model, args.budget_ms)
     except ValueError as exc:
@@ -242,5 +286,7 @@ def summary(flight, slams: SlamLog, interrupted: bool) -> list[str]:
                      f"{degR_to_degC(s.oil.temperature_degR):.0f} C {s.oil.quantity_qt:.1f} qt"
                      + (f"; reverser {s.reverser.position_norm:.2f}" if s.reverser is not None
                         and s.reverser.position_norm > 0.0 else "")
-                     + (f"; alerts: {', '.join(alerts)}" if alerts else ""))
+                     + (f"; alerts: {', '.join(alerts)}" if alerts else "")
+                     + (f"; malfunctions: {flight.prop.bus.active_text(i)}"
+                        if flight.prop.bus.active[i] else ""))
     return lines + slams.report()
