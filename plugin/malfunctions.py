@@ -78,7 +78,17 @@ MODEL_ENTRIES = ("fan-damage", "hpc-deterioration", "hpt-deterioration", "lpt-de
                  "rollback", "fuel-flow-fluctuation", "fuel-pump-failure", "hot-start",
                  "hung-start", "no-light-off", "tailpipe-fire", "bearing-failure",
                  "eec-alternate-mode", "vsv-off-schedule", "bleed-valve-stuck", "sensor-n1")
-NOT_ENTRIES = ("surge-margin",)     # sections of the magnitudes file that are models, not entries
+NOT_ENTRIES = ("surge-margin",)
+# the entries whose effect, once past onset and ramp, does not change from frame to frame: an
+# engine whose active entries are all such keeps its effects record (no work per frame) until a
+# command changes them; the rest are processes (stall, fluctuation, drift, rub, distress, pooled
+# fuel, the surge margin's and the oil starvation's watches)
+STATIC_ENTRIES = frozenset((
+    "fan-damage", "hpc-deterioration", "hpt-deterioration", "lpt-deterioration",
+    "severe-damage", "flameout", "fuel-pump-failure", "fuel-leak", "hot-start", "hung-start",
+    "no-light-off", "starter-failure", "start-valve-stuck-open", "oil-filter-clog",
+    "reverser-fails-to-deploy", "reverser-fails-to-stow", "reverser-uncommanded-deploy",
+    "engine-fire", "fire-loop-fault", "eec-alternate-mode") + tuple(SENSOR_OF))     # sections of the magnitudes file that are models, not entries
 STARVATION_RATE = 3.0   # notional: a bearing starved of oil distresses this much faster
 
 
@@ -300,6 +310,7 @@ class Bus:
         self._starve_s = [0.0] * self.n
         self.changed = False       # the set of active malfunctions changed in the last update
         self.masks = [0] * self.n  # per engine: bit k set = catalogue entry k active
+        self._settled = [False] * self.n   # effects that hold until a command changes them
 
     # ------------------------------------------------------------- commands
     def available(self, engine: int, mid: str) -> bool:
@@ -362,6 +373,7 @@ class Bus:
                     self._remove(t_s, i, e.id, f"cleared ({cmd.source})")
                 continue
             old = act.get(e.id)
+            self._settled[i] = False
             a = Active(e, float(cmd.value), t_s, cmd.onset_s, cmd.ramp_s, cmd.source)
             if old is not None and old.started and e.kind == "severity":
                 a.mem = old.mem            # a new severity continues the process (stall, bearing)
@@ -374,6 +386,7 @@ class Bus:
             self.changed = True
 
     def _remove(self, t_s: float, i: int, mid: str, why: str) -> None:
+        self._settled[i] = False
         if self.active[i].pop(mid, None) is not None:
             self.events.append((t_s, f"engine {i}: malfunction {mid} {why}"))
             self.changed = True
@@ -392,8 +405,14 @@ class Bus:
             if not act:
                 self.effects[i] = NEUTRAL
                 self._n2_last[i] = None
+                self._settled[i] = False
                 continue
+            if self._settled[i]:
+                continue                    # nothing in them changes until a command
             self.effects[i] = self._engine(t_s, dt_s, i, ctx[i])
+            self._settled[i] = all(
+                a.entry.id in STATIC_ENTRIES and a.started
+                and t_s >= a.t_insert_s + a.onset_s + a.ramp_s for a in act.values())
         if self.changed:
             self.masks = [sum(1 << a.entry.index for a in act.values()) for act in self.active]
         return self.effects

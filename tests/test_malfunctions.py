@@ -204,3 +204,16 @@ def test_effects_on_the_model_are_flagged_for_the_tf_engines():
     e = frames(b, 0.0, 0.1)
     assert not e[0].acts_on_model and e[0].health is NEW
     assert e[1].acts_on_model and e[1].faults.blowout
+
+
+def test_settled_effects_are_kept_and_processes_recomputed():
+    b = bus()
+    b.submit(insert(0, "hpc-deterioration", 1.0, ramp_s=0.2))
+    b.submit(insert(1, "fuel-flow-fluctuation", 1.0))
+    e1 = frames(b, 0.0, 0.5)
+    e2 = frames(b, 0.5, 1.0)
+    assert e2[0] is e1[0]                          # settled: the same record, no work
+    assert e2[1].faults.fuel_scale != e1[1].faults.fuel_scale     # noise: every frame
+    b.submit(insert(0, "hpc-deterioration", 0.5))  # a command unsettles it
+    e3 = frames(b, 1.0, 1.1)
+    assert e3[0].health.hpc_eff == pytest.approx(1 - 0.015)
