@@ -210,8 +210,8 @@ def test_settled_effects_are_kept_and_processes_recomputed():
     b = bus()
     b.submit(insert(0, "hpc-deterioration", 1.0, ramp_s=0.2))
     b.submit(insert(1, "fuel-flow-fluctuation", 1.0))
-    e1 = frames(b, 0.0, 0.5)
-    e2 = frames(b, 0.5, 1.0)
+    e1 = list(frames(b, 0.0, 0.5))               # (update returns its own list, refilled)
+    e2 = list(frames(b, 0.5, 1.0))
     assert e2[0] is e1[0]                          # settled: the same record, no work
     assert e2[1].faults.fuel_scale != e1[1].faults.fuel_scale     # noise: every frame
     b.submit(insert(0, "hpc-deterioration", 0.5))  # a command unsettles it
