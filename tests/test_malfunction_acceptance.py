@@ -150,8 +150,8 @@ def test_an_oil_leak_empties_the_tank_then_the_pressure_goes_then_the_bearing(mo
 
 
 def test_compressor_stall_at_take_off(model, initial):
-    locked, _ = fly(model, initial, "take-off", [(2.0, "mf.compressor-stall", 0.8),
-                                                  (20.0, "throttle", 0.0)], 40.0)
+    locked, ev_locked = fly(model, initial, "take-off", [(2.0, "mf.compressor-stall", 0.8),
+                                                          (20.0, "throttle", 0.0)], 40.0)
     ref = at(locked, 1.9)
     k2 = at(locked, 4.0)
     d_egt = max(egt_c(x) for x in locked if 2.0 < x.t_s <= 4.0) - egt_c(ref)
@@ -162,7 +162,11 @@ def test_compressor_stall_at_take_off(model, initial):
     assert k2.systems.indicated.vibration_n2 > ref.systems.indicated.vibration_n2
     held = at(locked, 19.5)
     assert held.out.thrust_lbf < 0.85 * ref.out.thrust_lbf        # held until the lever is idle
-    rec, _ = fly(model, initial, "take-off", [(2.0, "mf.compressor-stall", 0.3)], 20.0)
+    t_idle_clear = [t for t, x in ev_locked if "recovered with the thrust lever at idle" in x]
+    assert len(t_idle_clear) == 1 and 20.0 < t_idle_clear[0] <= 25.0     # only once at idle
+    rec, ev_rec = fly(model, initial, "take-off", [(2.0, "mf.compressor-stall", 0.3)], 20.0)
+    t_clear = [t for t, x in ev_rec if "recovered by itself" in x]
+    assert len(t_clear) == 1 and t_clear[0] - 2.0 <= 5.0               # the stall clears in 5 s
     t_back = first(rec, lambda x: x.out.thrust_lbf >= 0.97 * ref.out.thrust_lbf, 2.5)
     print(f"compressor-stall 0.3: thrust back within 3 % {t_back - 2.0:.1f} s after")
     assert t_back - 2.0 <= 5.0 + 5.0      # the stall clears within 5 s, the spool-up follows
