@@ -320,13 +320,21 @@ class FullRangeEngine:
         out = s.last_out
         fs = s.full
         n1, n2 = self.ad.speeds(fs)
-        return s._replace(regime=LOW, full=None, x=tuple(self.ad.x_from_full(self, out, inp)),
-                          n1_rpm=n1, n2_rpm=n2, n1dot_rpm_s=self.ad.n1dot(out),
-                          n2dot_rpm_s=self.ad.n2dot(out), tm_burner_degR=self.ad.metal(fs),
+        if hasattr(out, "w2_lbm_s"):             # this model's own last outputs
+            x = tuple(self.ad.x_from_full(self, out, inp))
+            n1dot, n2dot, w36 = self.ad.n1dot(out), self.ad.n2dot(out), self.ad.w36(self, out, inp)
+        else:
+            # the other model's (a TF engine switched here in this frame, for a fault that
+            # hands it down at once): the gas path's similarity guesses from the speeds
+            x = tuple(self._fresh_guesses(s._replace(x=self._x_rest(inp)), inp, n1, n2)[1])
+            n1dot, n2dot, w36 = out.n1dot_rpm_s, out.n2dot_rpm_s, s.w36_lbm_s
+        return s._replace(regime=LOW, full=None, x=x,
+                          n1_rpm=n1, n2_rpm=n2, n1dot_rpm_s=n1dot,
+                          n2dot_rpm_s=n2dot, tm_burner_degR=self.ad.metal(fs),
                           qpc_btu_s=self.ad.qpc(fs), lit=ph.lit,
                           starter_engaged=ph.starter_engaged, cutout_latched=ph.cutout_latched,
                           ignite_s=ph.ignite_s, wf_pph=out.wf_pph, p3_psia=out.p3_psia,
-                          w36_lbm_s=self.ad.w36(self, out, inp), theta_rel=1.0, blend=(),
+                          w36_lbm_s=w36, theta_rel=1.0, blend=(),
                           blend_from=(out.thrust_lbf, out.egt_degR))
 
     def _blend(self, s: FullRangeState, out, dt_s: float):
