@@ -28,19 +28,23 @@ from .propulsion import Propulsion
 
 _NONE: tuple = ()
 LEVER_STILL_S = 0.5       # a throttle still this long ends a movement (one event per movement)
+FROZEN_POLL_S = 0.01      # while frozen, the instructor's link is served this often (wall clock)
+COST_EWMA = 0.05          # the frame's running cost (the link's handling budget follows it)
 
 
 class FrameCost(NamedTuple):
-    """Seconds of one frame spent in each layer."""
+    """Seconds of one frame spent in each layer (link: the instructor station's endpoint, 0
+    without one)."""
     bridge_s: float
     engines_s: float
     rest_s: float
     jsbsim_s: float
+    link_s: float = 0.0
 
     @property
     def plugin_s(self) -> float:
         """The plug-in's own work (everything but JSBSim's step)."""
-        return self.bridge_s + self.engines_s + self.rest_s
+        return self.bridge_s + self.engines_s + self.rest_s + self.link_s
 
 
 class CostStats:
@@ -93,6 +97,8 @@ class FlightOptions:
     warn: object = print               # warnings (values out of range), said once each
     malfunctions: tuple = ()           # (t_s, malfunctions.Command): submitted at that time
     seed: int = 0                      # the malfunctions' noise (the same seed, the same flight)
+    instructor: str | None = None      # the instructor station's endpoint URL (udpin:HOST:PORT)
+    instructor_key: str | None = None  # its signing key file (a passphrase), None: unsigned
 
 
 class Flight:
@@ -130,6 +136,12 @@ class Flight:
         self._sim0 = self.t_s
         self.scheduled = []                # (t_s, Command) still to submit, in time order
         self.warn = print
+        self.link = None                   # the instructor station's endpoint, when one is open
+        self.frozen = False                # the instructor's freeze: simulation time stands
+        self._frozen_wall = 0.0
+        self._held_events: list[tuple[float, str]] = []   # said while frozen, recorded after
+        self._cost_ewma_s = 0.0
+        self.link_events = _NONE           # this frame's events of the instructor's link
 
     # ------------------------------------------------------------- set-up
     @classmethod
@@ -183,7 +195,30 @@ class Flight:
                      end_s=info.end_s, running_at_start=running)
         flight.scheduled = sorted(opts.malfunctions, key=lambda tc: tc[0])
         flight.warn = opts.warn
+        if opts.instructor:
+            from .instructor import LinkError, open_endpoint
+            try:
+                flight.link = open_endpoint(opts.instructor, prop, opts.instructor_key,
+                                            report=opts.report)
+            except LinkError as exc:
+                raise ConfigError(str(exc)) from None
         return flight
+
+    def set_frozen(self, on: bool, who: str) -> None:
+        """The instructor's freeze: simulation time stands (the link is still served) until
+        continue; a real-time flight then resumes its pace from where it stood."""
+        if on == self.frozen:
+            return
+        now = time.perf_counter()
+        said = self.link.events if self.link is not None else self._held_events
+        if on:
+            self._frozen_wall = now
+            said.append((self.t_s, f"simulation frozen ({who})"))
+        else:
+            self._wall0 += now - self._frozen_wall
+            said.append((self.t_s, f"simulation continued after {now - self._frozen_wall:.1f} s "
+                                   f"frozen ({who})"))
+        self.frozen = on
 
     def _malfunction_commands(self, t_s: float) -> None:
         """The runscript's malfunction properties that changed and the command line's commands
@@ -204,10 +239,20 @@ class Flight:
 
     # ------------------------------------------------------------- the frame
     def frame(self) -> bool:
-        """One frame; False when the runscript has ended."""
-        b, prop = self.bridge, self.prop
-        t0 = time.perf_counter()
+        """One frame; False when the runscript has ended. While the instructor holds a freeze,
+        a call serves the link only and returns True without advancing."""
+        b, prop, link = self.bridge, self.prop, self.link
         t = self.t_s
+        tl = 0.0
+        if link is not None:
+            tl0 = time.perf_counter()
+            link.receive(self)
+            if self.frozen:
+                link.send(self, self.last_t_s, advance=False)
+                time.sleep(FROZEN_POLL_S)
+                return True
+            tl = time.perf_counter() - tl0
+        t0 = time.perf_counter()
         self.ap_modes = b.latch_autopilot()
         amb = b.ambient()
         controls = b.all_controls()
@@ -224,6 +269,11 @@ class Flight:
         if left is not None:
             b.set_feed_contents(left)
         t3 = time.perf_counter()
+        send_s = 0.0
+        if link is not None:
+            link.send(self, t)
+            send_s = time.perf_counter() - t3
+            tl += send_s
         self.frames += 1
         self.controls = controls
         self._aircraft = None
@@ -238,8 +288,14 @@ class Flight:
         t4 = time.perf_counter()
         more = b.run()
         t5 = time.perf_counter()
-        self.last_cost = c = FrameCost((t1 - t0) + (t3 - t2), t2 - t1, t4 - t3, t5 - t4)
+        self.last_cost = c = FrameCost((t1 - t0) + (t3 - t2), t2 - t1, t4 - t3 - send_s,
+                                       t5 - t4, tl)
         self.cost_stats.add(c)
+        if link is not None:
+            own = c.plugin_s - tl
+            self._cost_ewma_s += COST_EWMA * (own - self._cost_ewma_s) if self._cost_ewma_s \
+                else own
+            link.frame_cost(self._cost_ewma_s)
         self.last_t_s = t
         self.t_s = b.sim_time()
         return more
@@ -265,6 +321,14 @@ class Flight:
         else:
             self.propulsion_events = _NONE
             ev = self.events = []
+        link = self.link
+        if link is not None and (link.events or self._held_events):
+            self.link_events = self._held_events + link.events
+            ev.extend(self.link_events)
+            self._held_events = []
+            link.events = []
+        else:
+            self.link_events = _NONE
         for i, c in enumerate(controls):
             last = self._last_cmd[i]
             if c != last:
@@ -323,6 +387,8 @@ class Flight:
             self.close()
 
     def close(self) -> None:
+        if self.link is not None:
+            self.link.close()
         late = [self._movement(i) for i in range(self.prop.n) if self._moving[i] is not None]
         for s in self.sinks:
             if late:

@@ -71,6 +71,9 @@ class Propulsion:
                     raise ValueError(f"{key[0]}/{key[1]}: --model auto needs engines that can "
                                      "switch models (low-speed data)")
         self.active = [model if model != "auto" else "aerothermo"] * n
+        # each engine's core (N2) speed at 100 %, rpm (EFI_STATUS on the instructor's link)
+        self.core_rpm_100 = [float(getattr(self.models[(t, need[0])], "n2_design_rpm", 0.0))
+                             for t in engine_types]
         self.model_codes = [MODEL_CODES[m] for m in self.active]
         self._faces()
         data = {t: load_systems(systems_folder(t), self.models[(t, need[0])]) for t in names}

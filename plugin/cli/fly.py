@@ -55,6 +55,14 @@ def add_parser(sub) -> None:
                          "on ENGINE (0..3, or all); VALUE: severity 0..1 (0 clears), sensor mode "
                          "1..7 or fire-detector loops 1..2 (default 1); RAMP_S: the severity's "
                          "ramp time (default 0). Repeatable")
+    ap.add_argument("--instructor", nargs="?", const="udpin:127.0.0.1:14560", metavar="URL",
+                    help="open the instructor station's MAVLink endpoint (default URL "
+                         "udpin:127.0.0.1:14560; port 0: any free port, said at the start); "
+                         "README \"The instructor station\"")
+    ap.add_argument("--instructor-key", metavar="FILE",
+                    help="MAVLink 2 signing for the instructor's link: FILE holds a passphrase "
+                         "(the key is its SHA-256, as MAVProxy's 'signing setup'); unsigned "
+                         "commands are then ignored. Needed to listen on a non-loopback address")
     ap.add_argument("--seed", type=int, default=0,
                     help="the malfunctions' noise seed (the same seed flies the same flight)")
     ap.add_argument("--quiet", action="store_true")
@@ -154,6 +162,14 @@ def _check(args) -> None:
             raise UsageError(f"{name} {v}: must be 1 or more")
     if args.rerun and args.no_rerun:
         raise UsageError("--rerun and --no-rerun exclude each other")
+    if args.instructor_key and not args.instructor:
+        raise UsageError("--instructor-key goes with --instructor")
+    if args.instructor:
+        from ..instructor import LinkError, check_endpoint
+        try:
+            check_endpoint(args.instructor, args.instructor_key)
+        except LinkError as exc:
+            raise UsageError(f"--instructor {args.instructor}: {exc}") from None
     for name, value in (("--rerun", args.rerun), ("--csv", args.csv)):
         if not value or value == "-":
             continue
@@ -194,7 +210,8 @@ def run(args) -> int:
     opts = FlightOptions(model=args.model, budget_ms=args.budget_ms, trim=args.trim,
                          realtime=args.realtime, slow_hook=slow,
                          report=lambda m: print(m, file=sys.stderr), warn=warn,
-                         malfunctions=mfs, seed=args.seed)
+                         malfunctions=mfs, seed=args.seed, instructor=args.instructor,
+                         instructor_key=args.instructor_key)
     try:
         model_choice(args.model, args.budget_ms)
     except ValueError as exc:
@@ -244,6 +261,11 @@ def _fly(args, opts: FlightOptions, stream) -> int:
             time.strftime("%Y%m%d-%H%M%S") + f"_{flight.script.stem}.rrd")
         recorder = RecordingSink(path, n, every=args.record_every, live=args.rerun_live)
         flight.add_sink(recorder)
+    if flight.link is not None:
+        link = flight.link
+        print(f"instructor station: listening on {link.url} (MAVLink 2, signing "
+              f"{'on' if link.key is not None else 'off'}; python -m plugin instructor --connect "
+              f"udpout:{link.host}:{link.port} ...)", file=sys.stderr, flush=True)
     progress = None if args.quiet else Progress(flight.end_s)
     ended = flight.run(progress)
     if progress is not None:
@@ -257,11 +279,33 @@ def _fly(args, opts: FlightOptions, stream) -> int:
 
 
 class EventPrinter(Sink):
-    """The propulsion's own events (model changes, starvation) said on stderr as they happen."""
+    """The propulsion's own events (model changes, starvation) and the instructor's commands
+    said on stderr as they happen (the instructor's at most LINK_LINES_PER_S a second: a flood
+    is counted, the recording keeps every one)."""
+
+    LINK_LINES_PER_S = 10
+
+    def __init__(self) -> None:
+        self._second = -1
+        self._lines = 0
+        self._held = 0
 
     def frame(self, flight) -> None:
         for t, text in flight.propulsion_events:
             print(f"t = {t:.2f} s: {text}", file=sys.stderr)
+        if flight.link_events:
+            sec = int(time.monotonic())
+            if sec != self._second:
+                if self._held:
+                    print(f"  ... and {self._held} more instructor events (in the recording)",
+                          file=sys.stderr)
+                self._second, self._lines, self._held = sec, 0, 0
+            for t, text in flight.link_events:
+                if self._lines < self.LINK_LINES_PER_S:
+                    print(f"t = {t:.2f} s: {text}", file=sys.stderr)
+                    self._lines += 1
+                else:
+                    self._held += 1
 
 
 def summary(flight, slams: SlamLog, interrupted: bool) -> list[str]:
@@ -277,6 +321,9 @@ def summary(flight, slams: SlamLog, interrupted: bool) -> list[str]:
     vg, vc, h, psi, r, w, fuel = flight.aircraft()
     lines.append(f"  aircraft: altitude {h:.0f} ft, {vc:.0f} kt CAS, heading {psi:.0f} deg, "
                  f"fuel {fuel:.0f} lb")
+    if flight.link is not None:
+        lines.append(f"  instructor link {flight.link.url}: {flight.link.counters.text()}"
+                     + (f"; link median {med['link_s']:.0f} us per frame" if st.n else ""))
     for i, o in enumerate(flight.prop.outs):
         s = flight.prop.systems[i]
         alerts = [alert_text(n) for n, on in zip(s.alerts._fields, s.alerts) if on]
