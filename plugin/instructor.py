@@ -77,8 +77,8 @@ PEER_ALIVE_S = 10.0                     # a peer not heard this long gets no str
 MAX_PEERS = 32                          # addresses followed at once (the oldest silent one goes)
 PEER_QUEUE = 8192                       # datagrams queued per peer (beyond: dropped, counted)
 DRAIN_MAX = 4096                        # datagrams read from the socket per frame at most
-BUDGET_MIN_S = 1.0e-4                   # handling time per frame: at least this, ...
-BUDGET_FRACTION = 0.4                   # ... or this fraction of the frame's own median cost
+BUDGET_MIN_S = 1.0e-4                   # reading, then handling, each at most this per frame, ...
+BUDGET_FRACTION = 0.3                   # ... or this fraction of the frame's own running cost
 RECV_BUFFER_BYTES = 4 * 1024 * 1024     # the kernel's queue while the frame is busy
 REPEAT_WINDOW_S = 5.0                   # a resent command (confirmation > 0) is answered again,
                                         # not done again, within this time
@@ -247,6 +247,15 @@ def _reset_parser(p) -> None:
     p.expected_length = 8          # HEADER_LEN_V1 + 2, the parser's own start value
 
 
+def _framed(data: bytes) -> bool:
+    """A datagram that starts with a whole MAVLink frame (v2 0xFD or v1 0xFE, its length byte
+    within the datagram): the parser's work is spent only on these."""
+    n = len(data)
+    if n >= 12 and data[0] == 0xFD:
+        return 12 + data[1] + (13 if data[2] & 1 else 0) <= n
+    return n >= 8 and data[0] == 0xFE and 8 + data[1] <= n
+
+
 def _finite(*xs: float) -> bool:
     return all(math.isfinite(x) for x in xs)
 
@@ -363,9 +372,13 @@ class Endpoint:
         p = self.peers[addr] = Peer(self.mod, addr, self.signing)
         return p
 
-    def _drain(self, now: float) -> None:
+    def _drain(self, now: float, deadline: float) -> None:
+        """Datagrams from the socket into their peers' queues, until the socket is empty or the
+        deadline (a blast beyond that waits in the kernel's buffer, or is dropped there)."""
         sock, c = self.sock, self.counters
-        for _ in range(DRAIN_MAX):
+        for k in range(DRAIN_MAX):
+            if k & 31 == 31 and time.perf_counter() >= deadline:
+                return
             try:
                 data, addr = sock.recvfrom(65536)
             except (BlockingIOError, InterruptedError):
@@ -391,8 +404,8 @@ class Endpoint:
         now = time.monotonic()
         if self.key is not None:
             self.signing.timestamp = max(self.signing.timestamp, signing_now())
-        self._drain(now)
-        deadline = t0 + self._budget_s
+        self._drain(now, t0 + self._budget_s)           # reading: at most the budget, ...
+        deadline = time.perf_counter() + self._budget_s  # ... handling: at most the budget
         rr = self._rr
         while rr:
             p = rr.popleft()
@@ -408,6 +421,9 @@ class Endpoint:
 
     def _datagram(self, flight, p: Peer, data: bytes, now: float) -> None:
         c = self.counters
+        if not _framed(data):                    # not MAVLink at all: no parsing spent on it
+            c.bad += 1
+            return
         _reset_parser(p.parser)
         sig = self.signing
         before = (sig.badsig_count, sig.reject_count)

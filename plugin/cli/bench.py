@@ -204,6 +204,80 @@ def plugin_frame(steps: int, repeats: int, record: bool = False,
     return out, layers
 
 
+# the instructor's link under a flood: a second process sends, as fast as it can, random bytes,
+# truncated and corrupted MAVLink frames and well-formed commands that must be refused
+FLOODER = r"""
+import math, random, socket, sys
+from plugin.instructor import dialect
+mod = dialect()
+mav = mod.MAVLink(None, 254, 190)
+good = [mod.MAVLink_command_long_message(1, 1, 31050, 0, 7, 26, 1, 1, 0, 0, 0),
+        mod.MAVLink_command_long_message(1, 1, 31050, 0, 1, 26, 1, math.nan, 0, 0, 0),
+        mod.MAVLink_command_long_message(1, 1, 420, 0, 101, 1, 9, 0, 0, 0, 0),
+        mod.MAVLink_command_long_message(1, 1, 4242, 0, 0, 0, 0, 0, 0, 0, 0)]
+frames = [bytes(m.pack(mav)) for m in good]
+rnd = random.Random(1)
+junk = [bytes(rnd.randrange(256) for _ in range(rnd.randrange(1, 300))) for _ in range(200)]
+bad = [f[:rnd.randrange(1, len(f))] for f in frames] + [
+    f[:12] + bytes([f[12] ^ 0x55]) + f[13:] for f in frames]
+mix = junk + bad + frames * 10
+s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+dest = ("127.0.0.1", int(sys.argv[1]))
+sys.stdout.write("flooding\n"); sys.stdout.flush()
+k = 0
+while True:
+    try:
+        s.sendto(mix[k % len(mix)], dest)
+    except OSError:
+        pass
+    k += 1
+"""
+
+
+def link_frame(steps: int, repeats: int, model: str, flood: bool) -> tuple[list[float], dict]:
+    """fly's frame with the instructor's endpoint open and one station listening to its streams
+    (heartbeat, ENGINE_INDICATION 4 Hz, EFI_STATUS 1 Hz per engine), idle or under a flood from
+    a second process: µs per frame of each repeat and the median µs of each layer."""
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+    from ..app import Flight, FlightOptions
+    from ..instructor import Client
+    with tempfile.TemporaryDirectory() as tmp:
+        script = Path(tmp) / "bench.xml"
+        script.write_text(BENCH_SCRIPT)
+        flight = Flight.open(script, FlightOptions(model=model, report=lambda m: None,
+                                                   warn=lambda m: None,
+                                                   instructor="udpin:127.0.0.1:0"))
+        station = Client(f"udpout:127.0.0.1:{flight.link.port}")
+        station.heartbeat()
+        flooder = None
+        if flood:
+            flooder = subprocess.Popen([sys.executable, "-c", FLOODER, str(flight.link.port)],
+                                       stdout=subprocess.PIPE, text=True)
+            flooder.stdout.readline()
+
+        def run(n):
+            for _ in range(n):
+                flight.frame()
+        try:
+            run(50)
+            flight.cost_stats.reset()
+            out = _median_us(run, max(200, steps // 4), repeats)
+        finally:
+            if flooder is not None:
+                flooder.kill()
+                flooder.wait()
+        layers = {k[:-2]: 1e6 * flight.cost_stats.percentile_s(k, 50.0)
+                  for k in LAYERS + ("link_s",)}
+        layers["datagrams"] = flight.link.counters.datagrams
+        layers["refused"] = flight.link.counters.refused
+        flight.close()
+        station.close()
+    return out, layers
+
+
 class _Held:
     """A stand-in engine for timing the systems alone: its step returns one precomputed
     detail record (the cf6-class at take-off), so what is timed around it is the systems'
@@ -262,6 +336,12 @@ def main(args) -> int:
     us_tf, layers_tf = plugin_frame(args.steps, repeats, model="tf")
     us_mf, layers_mf = plugin_frame(args.steps, repeats, malfunctions=BENCH_MALFUNCTIONS)
     frame, frame_rec, frame_tf = (statistics.median(v) for v in (us_at, us_rec, us_tf))
+    link = {}
+    for model in ("aerothermo", "tf"):
+        for flood in (False, True):
+            us, lay = link_frame(args.steps, repeats, model, flood)
+            link[f"{model}/{'flood' if flood else 'idle'}"] = {"frame_us": statistics.median(us),
+                                                               "layers_us": lay}
     engines = {}
     infos = {}
     for name, model in (("gexx", "aerothermo"), ("cf6-class", "aerothermo"), ("cf6-class", "tf")):
@@ -279,6 +359,7 @@ def main(args) -> int:
               "frame_recording_us": frame_rec,
               "frame_malfunctions_us": statistics.median(us_mf),
               "frame_malfunctions_layers_us": layers_mf,
+              "instructor_link": link,
               "malfunctions": [list(m) for m in BENCH_MALFUNCTIONS],
               "recording_overhead_pct": 100.0 * (frame_rec / frame - 1.0),
               "engine_step_us": engines, "engine_details": infos,
@@ -314,6 +395,15 @@ def print_table(result: dict) -> None:
         print(f"    {model} frame per layer (medians, us): " + ", ".join(
             f"{k} {v:.1f}" for k, v in lay.items())
             + f"; sum of the plug-in's layer medians {lay['bridge'] + lay['engines'] + lay['rest']:.1f}")
+    for model in ("aerothermo", "tf"):
+        idle, fl = (result["instructor_link"][f"{model}/{k}"] for k in ("idle", "flood"))
+        base = result["frame_us"][model]
+        print(f"  {model} frame with the instructor's link open: idle {idle['frame_us']:.1f} us "
+              f"(link {idle['layers_us']['link']:.1f} us, {idle['frame_us'] / base:.2f} x the "
+              f"frame without it); under a flood {fl['frame_us']:.1f} us (link "
+              f"{fl['layers_us']['link']:.1f} us, {fl['frame_us'] / idle['frame_us']:.2f} x idle; "
+              f"{fl['layers_us']['datagrams']} datagrams read, {fl['layers_us']['refused']} "
+              "commands refused)")
     sc = result["systems_four_engines_us"]
     print(f"  systems and indications of four engines: {sc['systems_us']:8.1f} us "
           f"{sc['systems_us'] / stock:6.1f} x   (installed step {sc['four_engines_us']:.1f} us "
