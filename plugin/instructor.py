@@ -174,8 +174,8 @@ def parse_url(url: str, listen: bool) -> tuple[str, int]:
     """udpin:HOST:PORT (listen) or udpout:HOST:PORT (connect) -> (host, port); LinkError."""
     kinds = ("udpin", "udp") if listen else ("udpout",)
     parts = url.split(":")
-    if len(parts) == 2:
-        parts = [kinds[0]] + parts
+    if len(parts) == 2 and parts[0] not in ("udpin", "udp", "udpout", "tcp", "tcpin"):
+        parts = [kinds[0]] + parts             # HOST:PORT alone
     if len(parts) != 3 or parts[0] not in kinds:
         raise LinkError(f"{url}: expected {kinds[0]}:HOST:PORT (e.g. "
                         f"{DEFAULT_URL if listen else DEFAULT_CONNECT})")
@@ -214,7 +214,7 @@ def check_endpoint(url: str, key_file: str | None) -> None:
 
 def load_key(path: str | Path) -> bytes:
     """The signing key from a file holding a passphrase: its SHA-256, as MAVProxy's `signing
-    setup PASSPHRASE` derives it (the passphrase is the file's first line)."""
+    setup PASSPHRASE` derives it (the passphrase is the file's first line, one ASCII word)."""
     p = Path(path)
     try:
         text = p.read_text(encoding="utf-8")
@@ -224,7 +224,10 @@ def load_key(path: str | Path) -> bytes:
     phrase = lines[0].strip() if lines else ""
     if not phrase:
         raise LinkError(f"{p}: the key file is empty (it holds a passphrase on its first line)")
-    return hashlib.sha256(phrase.encode("utf-8")).digest()
+    if len(phrase.split()) > 1 or not phrase.isascii():
+        raise LinkError(f"{p}: the passphrase must be one word of ASCII characters (MAVProxy's "
+                        "'signing setup PASSPHRASE' takes one word)")
+    return hashlib.sha256(phrase.encode("ascii")).digest()
 
 
 def signing_now() -> int:

@@ -21,6 +21,11 @@ ROOT = Path(__file__).resolve().parent.parent
 VENV = ROOT / ".venv"
 PY = VENV / ("Scripts/python.exe" if os.name == "nt" else "bin/python")
 STAMP = VENV / ".installed"
+TOOLS_STAMP = VENV / ".test-tools"
+# a real third-party MAVLink station for the instructor tests (tests/test_instructor_mavproxy.py):
+# MAVProxy without its optional GUI and map dependencies (matplotlib, opencv, vtk: several hundred
+# MB it does not need to send commands), with the one it does need
+TEST_TOOLS = ["MAVProxy==1.8.75", "pyserial==3.5"]
 
 MAIN_JOB = ["-m", "plugin", "fly", str(ROOT / "scripts" / "b747p_cold_start_takeoff.xml"),
             "--csv", "logs/b747p_cold_start_takeoff.csv", "--every", "12"]
@@ -39,6 +44,15 @@ def ensure_env() -> None:
           "pytest (first run only, about 30 s)", flush=True)
     pip_install(["-e", f"{ROOT}[test]"])
     STAMP.write_text(want)
+
+
+def ensure_test_tools() -> None:
+    want = " ".join(TEST_TOOLS)
+    if TOOLS_STAMP.is_file() and TOOLS_STAMP.read_text() == want:
+        return
+    print("installing the test tools " + want + " (first run only)", flush=True)
+    pip_install(["--no-deps", *TEST_TOOLS])
+    TOOLS_STAMP.write_text(want)
 
 
 def pip_install(args: list[str]) -> None:
@@ -83,6 +97,7 @@ def main(argv: list[str]) -> int:
               flush=True)
         cmd = [str(PY), *MAIN_JOB]
     else:
+        ensure_test_tools()
         os.chdir(ROOT)
         # one worker per core; tests sharing a flight stay on one worker (xdist_group)
         cmd = [str(PY), "-m", "pytest", "-q", "-n", "auto", "--dist", "loadgroup", *argv[1:]]

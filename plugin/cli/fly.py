@@ -267,7 +267,11 @@ def _fly(args, opts: FlightOptions, stream) -> int:
               f"{'on' if link.key is not None else 'off'}; python -m plugin instructor --connect "
               f"udpout:{link.host}:{link.port} ...)", file=sys.stderr, flush=True)
     progress = None if args.quiet else Progress(flight.end_s)
-    ended = flight.run(progress)
+    restore_term = _terminate_as_interrupt()
+    try:
+        ended = flight.run(progress)
+    finally:
+        restore_term()
     if progress is not None:
         progress.done()
     if not args.quiet:
@@ -276,6 +280,20 @@ def _fly(args, opts: FlightOptions, stream) -> int:
     if recorder is not None and recorder.ok:
         print(f"recording: {recorder.path}", file=report)
     return 0 if ended else 130
+
+
+def _terminate_as_interrupt():
+    """SIGTERM (a station or a script stopping the flight) ends it as Ctrl-C does: the summary
+    printed, the CSV and the recording closed, exit status 130."""
+    import signal
+    import threading
+
+    def stop(signum, frame):
+        raise KeyboardInterrupt
+    if threading.current_thread() is not threading.main_thread():
+        return lambda: None
+    old = signal.signal(signal.SIGTERM, stop)
+    return lambda: signal.signal(signal.SIGTERM, old)
 
 
 class EventPrinter(Sink):
