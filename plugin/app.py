@@ -284,7 +284,10 @@ class Flight:
         if self.realtime:
             lag = (t - self._sim0) - (time.perf_counter() - self._wall0)
             if lag > 0:
-                time.sleep(lag)
+                if link is not None:            # the link is served while the frame waits
+                    link.serve_until(self, time.perf_counter() + lag)
+                else:
+                    time.sleep(lag)
         t4 = time.perf_counter()
         more = b.run()
         t5 = time.perf_counter()

@@ -422,6 +422,35 @@ class Endpoint:
             self._hb_due = max(self._hb_due + HEARTBEAT_S, now)
             self._broadcast(self._heartbeat(flight), now)
 
+    def serve_until(self, flight, deadline: float) -> None:
+        """The time a real-time frame would sleep, spent on the link instead: wait for
+        datagrams, read and handle them as they come (fair across senders) until the deadline
+        (time.perf_counter()). ACKs go out at once; effects start in the next engine step."""
+        import select
+        rr = self._rr
+        while True:
+            left = deadline - time.perf_counter()
+            if left <= 0.0:
+                return
+            if not rr:
+                try:
+                    ready, _, _ = select.select([self.sock], [], [], left)
+                except (OSError, ValueError):
+                    time.sleep(max(0.0, deadline - time.perf_counter()))
+                    return
+                if not ready:
+                    return
+            now = time.monotonic()
+            self._drain(now, deadline)
+            while rr and time.perf_counter() < deadline:
+                p = rr.popleft()
+                data = p.queue.popleft()
+                if p.queue:
+                    rr.append(p)
+                self._datagram(flight, p, data, now)
+                if not p.queue and not rr:
+                    break
+
     def _datagram(self, flight, p: Peer, data: bytes, now: float) -> None:
         c = self.counters
         if not _framed(data):                    # not MAVLink at all: no parsing spent on it

@@ -586,3 +586,37 @@ def test_stream_rates_and_requests(flight):
     assert ack is not None and ack.result == ins.DENIED and ack.result_param2 == ins.DENIED_INDEX
     assert not of(seen, "ENGINE_MALFUNCTION_INFO")
     raw.close()
+
+
+# ------------------------------------------------------------------------------------ 5. fairness
+def test_a_flood_from_one_station_does_not_starve_another():
+    """A real-time flight (the link is served in the time the frame would sleep): 3,000
+    well-formed commands (each refused) queued at once by one station; a second station's
+    command is answered within half a second, long before the flood is worked off (each sender has
+    its own queue, served round-robin), and every one of the flood is answered in the end."""
+    f = open_flight(instructor="udpin:127.0.0.1:0", realtime=True)
+    flooder, other = Raw(f.link.port), Raw(f.link.port)
+    try:
+        for _ in range(12):
+            assert f.frame()
+        for k in range(3000):
+            flooder.send(flooder.cmd(ins.CMD_ENGINE_MALFUNCTION, (7, FIRE, 1, 1.0, 0, 0, k)))
+        # sending took this thread's time: the flight first catches up with the wall clock
+        # (frames flat out, the link within their budgets), then waits again, serving the link
+        ack, _ = command(f, other, ins.CMD_REQUEST_MESSAGE, (0, 0), frames=60)
+        answered = len(of(flooder.poll() + flooder.got, "COMMAND_ACK"))
+        print(f"the other station answered with {answered} of 3000 flood commands answered")
+        assert ack is not None and ack.result == ins.ACCEPTED
+        assert answered < 2900, f"{answered} of the flood answered before the other station"
+        for _ in range(1200):                   # the flood is worked off, each one answered
+            assert f.frame()
+            flooder.poll()
+            if len(of(flooder.got, "COMMAND_ACK")) >= 3000:
+                break
+        acks = of(flooder.got, "COMMAND_ACK")
+        assert len(acks) == 3000 and {a.result for a in acks} == {ins.DENIED}
+        assert not any(active(f))
+    finally:
+        flooder.close()
+        other.close()
+        f.close()
