@@ -76,6 +76,8 @@ MIN_INTERVAL_S = 0.01                   # 100 Hz per engine at most
 PEER_ALIVE_S = 10.0                     # a peer not heard this long gets no streams
 MAX_PEERS = 32                          # addresses followed at once (the oldest silent one goes)
 PEER_QUEUE = 8192                       # datagrams queued per peer (beyond: dropped, counted)
+PEER_QUEUE_BYTES = 1 << 20              # and bytes queued per peer
+MAX_DATAGRAM = 4096                     # longer is not a MAVLink datagram (frames <= 280 bytes)
 DRAIN_MAX = 4096                        # datagrams read from the socket per frame at most
 BUDGET_MIN_S = 1.0e-4                   # reading, then handling, each at most this per frame, ...
 BUDGET_FRACTION = 0.3                   # ... or this fraction of the frame's own running cost
@@ -277,6 +279,7 @@ class Peer:
         self.parser.robust_parsing = True
         self.parser.signing = signing
         self.queue: deque = deque()
+        self.queued_bytes = 0
         self.heard_s = -math.inf              # last valid MAVLink message (wall clock)
         self.sysid = self.compid = None
         self.dropped = 0
@@ -393,13 +396,17 @@ class Endpoint:
             if p is None:
                 c.dropped += 1
                 continue
-            if len(p.queue) >= PEER_QUEUE:
+            if len(data) > MAX_DATAGRAM:
+                c.bad += 1
+                continue
+            if len(p.queue) >= PEER_QUEUE or p.queued_bytes + len(data) > PEER_QUEUE_BYTES:
                 p.dropped += 1
                 c.dropped += 1
                 continue
             if not p.queue:
                 self._rr.append(p)
             p.queue.append(data)
+            p.queued_bytes += len(data)
 
     def receive(self, flight) -> None:
         """Drain the socket, then handle what is queued within this frame's time budget."""
@@ -413,6 +420,7 @@ class Endpoint:
         while rr:
             p = rr.popleft()
             data = p.queue.popleft()
+            p.queued_bytes -= len(data)
             if p.queue:
                 rr.append(p)
             self._datagram(flight, p, data, now)
@@ -445,6 +453,7 @@ class Endpoint:
             while rr and time.perf_counter() < deadline:
                 p = rr.popleft()
                 data = p.queue.popleft()
+                p.queued_bytes -= len(data)
                 if p.queue:
                     rr.append(p)
                 self._datagram(flight, p, data, now)
