@@ -249,6 +249,7 @@ class Flight:
             link.receive(self)
             if self.frozen:
                 link.send(self, self.last_t_s, advance=False)
+                self._said_outside_frames()
                 time.sleep(FROZEN_POLL_S)
                 return True
             tl = time.perf_counter() - tl0
@@ -281,18 +282,21 @@ class Flight:
         self._find_events(t, controls)
         for s in self.sinks:
             s.frame(self)
+        wait_s = 0.0
         if self.realtime:
             lag = (t - self._sim0) - (time.perf_counter() - self._wall0)
             if lag > 0:
+                tw = time.perf_counter()
                 if link is not None:            # the link is served while the frame waits
-                    link.serve_until(self, time.perf_counter() + lag)
+                    link.serve_until(self, tw + lag)
                 else:
                     time.sleep(lag)
+                wait_s = time.perf_counter() - tw   # not the frame's cost
         t4 = time.perf_counter()
         more = b.run()
         t5 = time.perf_counter()
-        self.last_cost = c = FrameCost((t1 - t0) + (t3 - t2), t2 - t1, t4 - t3 - send_s,
-                                       t5 - t4, tl)
+        self.last_cost = c = FrameCost((t1 - t0) + (t3 - t2), t2 - t1,
+                                       t4 - t3 - send_s - wait_s, t5 - t4, tl)
         self.cost_stats.add(c)
         if link is not None:
             own = c.plugin_s - tl
@@ -389,8 +393,20 @@ class Flight:
         finally:
             self.close()
 
+    def _said_outside_frames(self) -> None:
+        """The instructor's events said while no frame runs (a freeze) or after the last one:
+        to the sinks now (the recording keeps them at their times), nothing held back."""
+        link = self.link
+        if link is None or not (link.events or self._held_events):
+            return
+        said = self._held_events + link.events
+        self._held_events, link.events = [], []
+        for s in self.sinks:
+            s.held_events(self, said)
+
     def close(self) -> None:
         if self.link is not None:
+            self._said_outside_frames()
             self.link.close()
         late = [self._movement(i) for i in range(self.prop.n) if self._moving[i] is not None]
         for s in self.sinks:

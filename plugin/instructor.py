@@ -10,11 +10,13 @@ the others'. What pymavlink and MAVProxy do on a link is in ../shared/reference/
 The endpoint (`Endpoint`), once per frame, never waiting for the network:
   receive(flight)   drain the socket into per-peer queues, then handle queued datagrams round-robin
                     across peers within a time budget: commands checked, given to the malfunction
-                    bus (their effect starts in this frame's engine step) or refused, each answered
-                    by a COMMAND_ACK to its sender; freeze and continue
-  send(flight)      after the engine step: heartbeat (1 Hz), ENGINE_INDICATION (4 Hz per engine)
-                    and EFI_STATUS (1 Hz per engine) of this frame, a STATUSTEXT for every insertion,
-                    clearance and alert
+                    bus (their effect starts in the next engine step) or refused, each answered
+                    by a COMMAND_ACK to its sender at once; freeze and continue
+  serve_until(...)  in a real-time flight, the same in the time the frame would sleep
+  (receive also sends the heartbeat at 1 Hz: it goes on while the simulation is frozen)
+  send(flight)      after the engine step: ENGINE_INDICATION (4 Hz per engine)
+                    and EFI_STATUS (1 Hz per engine; rates per station) of this frame, answers to
+                    requests, a STATUSTEXT for every insertion, clearance and alert
 Link rates run on the wall clock (a heartbeat is a network rate), the messages carry the
 simulation time of their frame.
 """
@@ -78,6 +80,9 @@ MAX_PEERS = 32                          # addresses followed at once (the oldest
 PEER_QUEUE = 8192                       # datagrams queued per peer (beyond: dropped, counted)
 PEER_QUEUE_BYTES = 1 << 20              # and bytes queued per peer
 MAX_DATAGRAM = 4096                     # longer is not a MAVLink datagram (frames <= 280 bytes)
+MAX_MESSAGES_PER_DATAGRAM = 4           # stations send one; a datagram packed with more is cut
+MAX_ANSWERS_PER_FRAME = 64              # messages sent per frame in answer to requests
+CATALOGUE_EVERY_S = 1.0                 # a station's whole catalogue at most this often
 DRAIN_MAX = 4096                        # datagrams read from the socket per frame at most
 BUDGET_MIN_S = 1.0e-4                   # reading, then handling, each at most this per frame, ...
 BUDGET_FRACTION = 0.3                   # ... or this fraction of the frame's own running cost
@@ -252,6 +257,19 @@ def _reset_parser(p) -> None:
     p.expected_length = 8          # HEADER_LEN_V1 + 2, the parser's own start value
 
 
+def _parse(parser, data: bytes, most: int) -> list:
+    """At most `most` messages of one datagram (the parser decodes them one at a time: a datagram
+    packed with frames costs no more than `most` of them)."""
+    out = []
+    m = parser.parse_char(data)
+    while m is not None:
+        out.append(m)
+        if len(out) >= most:
+            break
+        m = parser.parse_char(b"")
+    return out
+
+
 def _framed(data: bytes) -> bool:
     """A datagram that starts with a whole MAVLink frame (v2 0xFD or v1 0xFE, its length byte
     within the datagram): the parser's work is spent only on these."""
@@ -284,6 +302,10 @@ class Peer:
         self.sysid = self.compid = None
         self.dropped = 0
         self.last_cmd = None                  # (key, result, param2, wall s) of the last command
+        self.catalogue_s = -math.inf          # when its whole catalogue was last asked for
+        self.intervals = dict(DEFAULT_INTERVAL_S)        # its streams' rates (wall clock)
+        self.due = {m: 0.0 for m in DEFAULT_INTERVAL_S}
+        self.trusted = False                  # has sent a command we handled (signed, if on)
 
     def label(self) -> str:
         who = f" sys {self.sysid}/{self.compid}" if self.sysid is not None else ""
@@ -343,15 +365,14 @@ class Endpoint:
         self.peers: dict = {}
         self._rr: deque = deque()                        # peers with datagrams queued
         self.counters = Counters()
-        self.intervals = dict(DEFAULT_INTERVAL_S)
-        self._due = {m: 0.0 for m in self.intervals}
         self._hb_due = 0.0
         self.events: list[tuple[float, str]] = []        # this frame's (the flight takes them)
         self._last_active: list[dict] | None = None
         self._last_alerts: list[tuple] | None = None
         self._fuel_used_lbm = [0.0] * self.n
         self._budget_s = BUDGET_MIN_S
-        self._later: list = []             # (peer, flight -> messages) answered after the step
+        self._later: deque = deque()       # (peer, key, flight -> messages) answered after a step
+        self._later_keys: set = set()
         self._t_s = 0.0                    # the time of the frame whose values are sent
         self._text_id = 0                  # the last chunked STATUSTEXT's id
         self.ack_hook = None                             # test hook: (wall s) after each ACK
@@ -369,9 +390,15 @@ class Endpoint:
         if p is not None:
             return p
         if len(self.peers) >= MAX_PEERS:
-            old = min(self.peers.values(), key=lambda q: q.heard_s)
-            if now - old.heard_s < PEER_ALIVE_S:
-                return None                       # every peer is alive: the newcomer waits
+            # the table is full: the station heard least recently goes, first among those that
+            # never sent a command we handled (listeners, junk), then among silent ones; a
+            # newcomer waits if every one is a live commanding station
+            untrusted = [q for q in self.peers.values() if not q.trusted]
+            pool = untrusted or [q for q in self.peers.values()
+                                 if now - q.heard_s >= PEER_ALIVE_S]
+            if not pool:
+                return None
+            old = min(pool, key=lambda q: q.heard_s)
             del self.peers[old.addr]
             if old in self._rr:
                 self._rr.remove(old)
@@ -470,10 +497,12 @@ class Endpoint:
         before = (sig.badsig_count, sig.reject_count)
         stamps = dict(sig.stream_timestamps) if self.key is not None else None
         try:
-            msgs = p.parser.parse_buffer(data) or ()
+            msgs = _parse(p.parser, data, MAX_MESSAGES_PER_DATAGRAM)
         except Exception:                        # noqa: BLE001  (the codec must not stop us)
             c.bad += 1
             return
+        if p.parser.buf_len() > 0 and len(msgs) >= MAX_MESSAGES_PER_DATAGRAM:
+            c.dropped += 1                       # the rest of a datagram packed with frames
         if stamps is not None and sig.badsig_count > before[0]:
             # pymavlink records a stream's timestamp before it checks the signature: a forged
             # packet with a future timestamp would then lock the real station out
@@ -516,6 +545,7 @@ class Endpoint:
         if m.target_system not in (0, SYSID) or m.target_component not in (0, COMPID):
             c.not_for_us += 1
             return
+        p.trusted = True                          # past the signature check, if signing is on
         cmd = m.command
         key = (cmd, params)
         last = p.last_cmd
@@ -562,7 +592,7 @@ class Endpoint:
         if cmd == CMD_REQUEST_MESSAGE:
             return self._request_message(flight, p, params)
         if cmd == CMD_SET_MESSAGE_INTERVAL:
-            return self._set_interval(params)
+            return self._set_interval(p, params)
         if cmd == CMD_DO_PAUSE_CONTINUE:
             v = params[0]
             if not _whole(v) or v not in (0.0, 1.0):
@@ -643,7 +673,12 @@ class Endpoint:
             if not _whole(p2) or not (p2 == -1 or 0 <= p2 < n):
                 return DENIED, DENIED_INDEX, f"index {p2:g}: 0..{n - 1}, or -1 for every entry"
             idx = range(n) if p2 == -1 else (int(p2),)
-            self._later.append((p, lambda f: [self._info(k) for k in idx]))
+            if p2 == -1:
+                now = time.monotonic()
+                if now - p.catalogue_s < CATALOGUE_EVERY_S:
+                    return 1, 0, ""              # TEMPORARILY_REJECTED: it is on its way
+                p.catalogue_s = now
+            self._answer(p, (mid, p2), lambda f: [self._info(k) for k in idx])
             return ACCEPTED, 0, ""
         if mid in (MSG_ENGINE_INDICATION, MSG_EFI_STATUS):
             eng, why = self._engines(p2)
@@ -651,17 +686,26 @@ class Endpoint:
                 return DENIED, DENIED_ENGINE, why
             make = self._indication if mid == MSG_ENGINE_INDICATION else self._efi
             which = range(self.n) if eng == -1 else (eng,)
-            self._later.append((p, lambda f: [make(f, i) for i in which]))
+            self._answer(p, (mid, p2), lambda f: [make(f, i) for i in which])
             return ACCEPTED, 0, ""
         if mid == MSG_HEARTBEAT:
-            self._later.append((p, lambda f: [self._heartbeat(f)]))
+            self._answer(p, (mid,), lambda f: [self._heartbeat(f)])
             return ACCEPTED, 0, ""
         if mid == MSG_AUTOPILOT_VERSION:
-            self._later.append((p, lambda f: [self._version()]))
+            self._answer(p, (mid,), lambda f: [self._version()])
             return ACCEPTED, 0, ""
         return UNSUPPORTED, 0, ""
 
-    def _set_interval(self, params: tuple) -> tuple[int, int, str]:
+    def _answer(self, p: Peer, key: tuple, make) -> None:
+        """A request's answer, made from the next frame's values; the same request from the
+        same station already waiting is answered once."""
+        k = (p.addr, key)
+        if k not in self._later_keys:
+            self._later_keys.add(k)
+            self._later.append((p, k, make))
+
+    def _set_interval(self, p: Peer, params: tuple) -> tuple[int, int, str]:
+        """A stream's rate for the station that asks (each station has its own)."""
         mid, us = params[0], params[1]
         if not _whole(mid) or int(mid) not in DEFAULT_INTERVAL_S:
             return UNSUPPORTED, 0, ""
@@ -669,15 +713,15 @@ class Endpoint:
         if not math.isfinite(us):
             return DENIED, DENIED_PARAM, f"interval {us}: not a number"
         if us == -1:
-            self.intervals[mid] = math.inf
+            p.intervals[mid] = math.inf
         elif us == 0:
-            self.intervals[mid] = DEFAULT_INTERVAL_S[mid]
+            p.intervals[mid] = DEFAULT_INTERVAL_S[mid]
         elif us >= MIN_INTERVAL_S * 1e6:
-            self.intervals[mid] = us * 1e-6
+            p.intervals[mid] = us * 1e-6
         else:
             return DENIED, DENIED_PARAM, (f"interval {us:g} us: -1 off, 0 default, or "
                                           f"{MIN_INTERVAL_S * 1e6:.0f} us or more")
-        self._due[mid] = time.monotonic()
+        p.due[mid] = time.monotonic()
         return ACCEPTED, 0, ""
 
     # ------------------------------------------------------------- sending
@@ -688,9 +732,12 @@ class Endpoint:
         if len(raw) <= STATUSTEXT_LEN:
             return [self.mod.MAVLink_statustext_message(severity, raw)]
         self._text_id = self._text_id % 65535 + 1
+        starts = list(range(0, len(raw), STATUSTEXT_LEN))
+        if len(raw) % STATUSTEXT_LEN == 0:
+            starts.append(len(raw))              # an empty last chunk ends the text
         return [self.mod.MAVLink_statustext_message(severity, raw[k:k + STATUSTEXT_LEN],
                                                     self._text_id, n)
-                for n, k in enumerate(range(0, len(raw), STATUSTEXT_LEN))]
+                for n, k in enumerate(starts)]
 
     def _send_to(self, p: Peer, msg, now: float) -> None:
         try:
@@ -766,11 +813,14 @@ class Endpoint:
         the frame at t_s (advance False: a frozen frame, time stands)."""
         now = time.monotonic()
         self._t_s = t_s
-        if self._later:
-            later, self._later = self._later, []
-            for p, make in later:                    # this frame's values, after its step
-                for m in make(flight):
-                    self._send_to(p, m, now)
+        sent = 0
+        later = self._later
+        while later and sent < MAX_ANSWERS_PER_FRAME:    # this frame's values, after its step
+            p, k, make = later.popleft()
+            self._later_keys.discard(k)
+            for m in make(flight):
+                self._send_to(p, m, now)
+                sent += 1
         prop = flight.prop
         if advance:
             for i, o in enumerate(prop.outs):
@@ -778,12 +828,24 @@ class Endpoint:
             self._statustexts(flight, now)
         if not self.peers:
             return
+        alive = self._alive(now)
         for mid, make in ((MSG_ENGINE_INDICATION, self._indication), (MSG_EFI_STATUS, self._efi)):
-            if now >= self._due[mid]:
-                iv = self.intervals[mid]
-                self._due[mid] = max(self._due[mid] + iv, now) if iv != math.inf else math.inf
-                for i in range(self.n):
-                    self._broadcast(make(flight, i), now)
+            due = [p for p in alive if now >= p.due[mid]]
+            if not due:
+                continue
+            for p in due:
+                iv = p.intervals[mid]
+                p.due[mid] = max(p.due[mid] + iv, now) if iv != math.inf else math.inf
+            bufs = []
+            for i in range(self.n):               # packed once, sent to each station due
+                bufs.append(make(flight, i).pack(self.out))
+                self.out.seq = (self.out.seq + 1) % 256
+            for p in due:
+                for buf in bufs:
+                    try:
+                        self.sock.sendto(buf, p.addr)
+                    except OSError:
+                        pass
 
     def _statustexts(self, flight, now: float) -> None:
         prop = flight.prop
@@ -942,7 +1004,9 @@ class Client:
             until = min(end, time.monotonic() + resend_s)
             while ack is None and time.monotonic() < until:
                 for m in self.poll(until - time.monotonic()):
-                    if ack is None and m.get_type() == "COMMAND_ACK" and m.command == command:
+                    if ack is None and m.get_type() == "COMMAND_ACK" and m.command == command \
+                            and m.target_system in (0, self.mav.srcSystem) \
+                            and m.target_component in (0, self.mav.srcComponent):
                         texts = [x for x in self.statustexts[n_text:]
                                  if x.startswith("DENIED")] if m.result != ACCEPTED else []
                         ack = Ack(m.result, m.result_param2, time.perf_counter() - t0,
@@ -956,6 +1020,9 @@ class Client:
         for _attempt in range(3):
             ack = self.command(CMD_REQUEST_MESSAGE, (MSG_MALFUNCTION_INFO, -1), timeout_s / 3)
             if ack is None:
+                continue
+            if ack.result == 1:                  # TEMPORARILY_REJECTED: asked too often
+                time.sleep(CATALOGUE_EVERY_S)
                 continue
             if ack.result != ACCEPTED:
                 return None

@@ -313,6 +313,11 @@ class Sink:
     def late_events(self, flight: "object", events: list) -> None:
         """Events known only at the end of the flight (a movement still in progress)."""
 
+    def held_events(self, flight: "object", events: list) -> None:
+        """Events said while no frame runs (the instructor's freeze) or after the last frame:
+        by default taken as late events."""
+        self.late_events(flight, events)
+
     def close(self) -> None:
         """At the end of the flight, or when it is interrupted."""
 

@@ -620,3 +620,91 @@ def test_a_flood_from_one_station_does_not_starve_another():
         flooder.close()
         other.close()
         f.close()
+
+
+# ------------------------------------------------------------------------------------ 6. limits
+def test_one_station_s_rate_is_its_own(flight):
+    """SET_MESSAGE_INTERVAL -1 from one station stops its stream only."""
+    quiet, other = Raw(flight.link.port), Raw(flight.link.port)
+    try:
+        for r in (quiet, other):
+            r.send(r.heartbeat())
+        _settle(flight, quiet)
+        ack, _ = command(flight, quiet, 511, (44001, -1))
+        assert ack is not None and ack.result == ins.ACCEPTED
+        _settle(flight, quiet)
+        quiet.got.clear()
+        other.got.clear()
+        end = time.monotonic() + 1.5
+        while time.monotonic() < end:
+            assert flight.frame()
+            quiet.poll()
+            other.poll()
+            time.sleep(0.002)
+        assert not of(quiet.got, "ENGINE_INDICATION")
+        assert len(of(other.got, "ENGINE_INDICATION")) >= 4 * 4
+    finally:
+        quiet.close()
+        other.close()
+
+
+def test_a_datagram_packed_with_commands_is_cut(flight):
+    """93 commands in one datagram: 4 are handled (and answered), the rest dropped and
+    counted; the whole catalogue asked for twice within a second: the second time
+    TEMPORARILY_REJECTED, and a repeated request waiting in the same frame is answered once."""
+    raw = Raw(flight.link.port)
+    try:
+        dropped = flight.link.counters.dropped
+        raw.send(b"".join(raw.cmd(ins.CMD_ENGINE_MALFUNCTION, (7, FIRE, 1, 1.0, 0, 0, k))
+                          for k in range(93)))
+        for _ in range(10):
+            assert flight.frame()
+            raw.poll()
+        acks = of(raw.got, "COMMAND_ACK")
+        assert len(acks) == ins.MAX_MESSAGES_PER_DATAGRAM
+        assert flight.link.counters.dropped == dropped + 1
+        raw.got.clear()
+        two = raw.cmd(512, (ins.MSG_MALFUNCTION_INFO, -1)) + raw.cmd(512, (ins.MSG_ENGINE_INDICATION,
+                                                                            0))
+        raw.send(two)
+        raw.send(raw.cmd(512, (ins.MSG_ENGINE_INDICATION, 0)))      # the same, waiting: once
+        raw.send(raw.cmd(512, (ins.MSG_MALFUNCTION_INFO, -1)))      # too soon
+        for _ in range(10):
+            assert flight.frame()
+            raw.poll()
+        results = sorted(a.result for a in of(raw.got, "COMMAND_ACK"))
+        assert results == [ins.ACCEPTED, ins.ACCEPTED, ins.ACCEPTED, 1]
+        assert len(of(raw.got, "ENGINE_MALFUNCTION_INFO")) == 39
+        assert len(of(raw.got, "ENGINE_INDICATION")) <= 4 + 4 * 2    # once, plus the stream
+    finally:
+        raw.close()
+
+
+def test_events_said_while_frozen_reach_the_recording_and_the_end(tmp_path):
+    """Commands during a freeze are recorded while it holds, and those of the last moments
+    when the flight closes: nothing the instructor did is lost."""
+    from plugin.telemetry import RecordingSink
+    f = open_flight(instructor="udpin:127.0.0.1:0")
+    seen = []
+
+    class Catch(RecordingSink):
+        def held_events(self, flight, events):
+            seen.extend(events)
+            super().held_events(flight, events)
+    f.add_sink(Catch(tmp_path / "x.rrd", f.prop.n))
+    raw = Raw(f.link.port)
+    try:
+        for _ in range(5):
+            assert f.frame()
+        ack, _ = command(f, raw, ins.CMD_DO_PAUSE_CONTINUE, (0,))
+        assert ack is not None and ack.result == ins.ACCEPTED and f.frozen
+        ack, _ = command(f, raw, ins.CMD_ENGINE_MALFUNCTION, (3, FIRE, 1, 1.0, 0, 0))
+        assert ack is not None and ack.result == ins.ACCEPTED
+        assert any("MAV_CMD_ENGINE_MALFUNCTION" in text and "ACCEPTED" in text
+                   for _, text in seen)           # recorded while still frozen
+        raw.send(raw.cmd(ins.CMD_ENGINE_MALFUNCTION, (7, FIRE, 1, 1.0)))
+        f.link.receive(f)                         # handled, then the flight ends at once
+    finally:
+        raw.close()
+        f.close()
+    assert any("DENIED" in text for _, text in seen)

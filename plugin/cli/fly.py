@@ -312,13 +312,20 @@ class EventPrinter(Sink):
         for t, text in flight.propulsion_events:
             print(f"t = {t:.2f} s: {text}", file=sys.stderr)
         if flight.link_events:
+            self._link(flight.link_events)
+
+    def held_events(self, flight, events) -> None:
+        self._link(events)
+
+    def _link(self, events) -> None:
+        if events:
             sec = int(time.monotonic())
             if sec != self._second:
                 if self._held:
                     print(f"  ... and {self._held} more instructor events (in the recording)",
                           file=sys.stderr)
                 self._second, self._lines, self._held = sec, 0, 0
-            for t, text in flight.link_events:
+            for t, text in events:
                 if self._lines < self.LINK_LINES_PER_S:
                     print(f"t = {t:.2f} s: {text}", file=sys.stderr)
                     self._lines += 1
