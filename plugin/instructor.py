@@ -83,8 +83,9 @@ MAX_DATAGRAM = 4096                     # longer is not a MAVLink datagram (fram
 MAX_MESSAGES_PER_DATAGRAM = 4           # stations send one; a datagram packed with more is cut
 MAX_ANSWERS_PER_FRAME = 64              # messages sent per frame in answer to requests
 CATALOGUE_EVERY_S = 1.0                 # a station's whole catalogue at most this often
+REASON_EVERY_S = 0.1                    # a refusal's reason in words at most this often a station
 DRAIN_MAX = 4096                        # datagrams read from the socket per frame at most
-BUDGET_MIN_S = 1.0e-4                   # reading, then handling, each at most this per frame, ...
+BUDGET_MIN_S = 2.0e-4                   # reading and handling at most this per frame, ...
 BUDGET_FRACTION = 0.3                   # ... or this fraction of the frame's own running cost
 RECV_BUFFER_BYTES = 4 * 1024 * 1024     # the kernel's queue while the frame is busy
 REPEAT_WINDOW_S = 5.0                   # a resent command (confirmation > 0) is answered again,
@@ -303,6 +304,7 @@ class Peer:
         self.dropped = 0
         self.last_cmd = None                  # (key, result, param2, wall s) of the last command
         self.catalogue_s = -math.inf          # when its whole catalogue was last asked for
+        self.reason_s = -math.inf             # when a refusal's reason was last said to it
         self.intervals = dict(DEFAULT_INTERVAL_S)        # its streams' rates (wall clock)
         self.due = {m: 0.0 for m in DEFAULT_INTERVAL_S}
         self.trusted = False                  # has sent a command we handled (signed, if on)
@@ -410,7 +412,7 @@ class Endpoint:
         deadline (a blast beyond that waits in the kernel's buffer, or is dropped there)."""
         sock, c = self.sock, self.counters
         for k in range(DRAIN_MAX):
-            if k & 31 == 31 and time.perf_counter() >= deadline:
+            if k & 7 == 7 and time.perf_counter() >= deadline:
                 return
             try:
                 data, addr = sock.recvfrom(65536)
@@ -441,8 +443,8 @@ class Endpoint:
         now = time.monotonic()
         if self.key is not None:
             self.signing.timestamp = max(self.signing.timestamp, signing_now())
-        self._drain(now, t0 + self._budget_s)           # reading: at most the budget, ...
-        deadline = time.perf_counter() + self._budget_s  # ... handling: at most the budget
+        deadline = t0 + self._budget_s                   # reading and handling together:
+        self._drain(now, t0 + 0.5 * self._budget_s)      # reading at most half of it
         rr = self._rr
         while rr:
             p = rr.popleft()
@@ -564,8 +566,9 @@ class Endpoint:
             c.accepted += 1
         else:
             c.refused += 1
-            if result == DENIED and text:
-                for m in self._statustext(SEVERITY_WARNING, f"DENIED: {text}"):
+            if result == DENIED and text and now - p.reason_s >= REASON_EVERY_S:
+                p.reason_s = now                  # the reason in words, not for every one of a
+                for m in self._statustext(SEVERITY_WARNING, f"DENIED: {text}"):   # flood
                     self._send_to(p, m, now)
         self._ack(p, cmd, result, param2)
         args = ", ".join(f"{x:g}" for x in params)
