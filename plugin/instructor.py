@@ -31,6 +31,7 @@ import ipaddress
 import math
 import os
 import random
+import select
 import shutil
 import socket
 import sys
@@ -445,16 +446,7 @@ class Endpoint:
             self.signing.timestamp = max(self.signing.timestamp, signing_now())
         deadline = t0 + self._budget_s                   # reading and handling together:
         self._drain(now, t0 + 0.5 * self._budget_s)      # reading at most half of it
-        rr = self._rr
-        while rr:
-            p = rr.popleft()
-            data = p.queue.popleft()
-            p.queued_bytes -= len(data)
-            if p.queue:
-                rr.append(p)
-            self._datagram(flight, p, data, now)
-            if time.perf_counter() >= deadline:
-                break
+        self._handle_queued(flight, now, deadline)
         if now >= self._hb_due:                  # the link lives on while frozen too
             self._hb_due = max(self._hb_due + HEARTBEAT_S, now)
             self._broadcast(self._heartbeat(flight), now)
@@ -463,7 +455,6 @@ class Endpoint:
         """The time a real-time frame would sleep, spent on the link instead: wait for
         datagrams, read and handle them as they come (fair across senders) until the deadline
         (time.perf_counter()). ACKs go out at once; effects start in the next engine step."""
-        import select
         rr = self._rr
         while True:
             left = deadline - time.perf_counter()
@@ -479,15 +470,21 @@ class Endpoint:
                     return
             now = time.monotonic()
             self._drain(now, deadline)
-            while rr and time.perf_counter() < deadline:
-                p = rr.popleft()
-                data = p.queue.popleft()
-                p.queued_bytes -= len(data)
-                if p.queue:
-                    rr.append(p)
-                self._datagram(flight, p, data, now)
-                if not p.queue and not rr:
-                    break
+            self._handle_queued(flight, now, deadline)
+
+    def _handle_queued(self, flight, now: float, deadline: float) -> None:
+        """Queued datagrams, one per sender in turn, until the queues are empty or the deadline
+        (time.perf_counter()) has passed (checked after each: at least one is handled)."""
+        rr = self._rr
+        while rr:
+            p = rr.popleft()
+            data = p.queue.popleft()
+            p.queued_bytes -= len(data)
+            if p.queue:
+                rr.append(p)
+            self._datagram(flight, p, data, now)
+            if time.perf_counter() >= deadline:
+                return
 
     def _datagram(self, flight, p: Peer, data: bytes, now: float) -> None:
         c = self.counters
@@ -960,7 +957,6 @@ class Client:
 
     def poll(self, timeout_s: float = 0.0) -> list:
         """The messages that have arrived, waiting up to timeout_s for the first of them."""
-        import select
         r, _, _ = select.select([self.sock], [], [], max(0.0, timeout_s))
         out = []
         if not r:
