@@ -50,6 +50,17 @@ def isa(alt_ft: float, disa_degR: float = 0.0) -> tuple[float, float]:
     return p, t + disa_degR
 
 
+def pressure_altitude_ft(pamb_psia: float) -> float:
+    """The pressure altitude (ft) of a static pressure: isa()'s inverse in the troposphere and
+    the isothermal layer above it (clamped to -2,000 and 65,617 ft)."""
+    if pamb_psia >= _P_TROPOPAUSE:
+        r = min(pamb_psia / P_SL_PSIA, 1.0764)
+        return (T_SL_DEGR - T_SL_DEGR * r ** (1.0 / _EXP_TROPO)) / _LAPSE_TROPO
+    if pamb_psia <= _P_STRATO2:
+        return _STRATO2_FT
+    return _TROPOPAUSE_FT - _SCALE_ISO_FT * math.log(pamb_psia / _P_TROPOPAUSE)
+
+
 def ram_recovery_mil_e_5008b(mach: float) -> float:
     """Inlet total-pressure recovery of MIL-E-5008B: 1 subsonic, 1 - 0.075 (M-1)^1.35 above."""
     return 1.0 if mach <= 1.0 else 1.0 - 0.075 * (mach - 1.0) ** 1.35
