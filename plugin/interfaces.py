@@ -45,12 +45,15 @@ class AircraftSide(NamedTuple):
     """What the aircraft tells the engines' systems: on the ground (weight on wheels or radio
     altitude below 10 ft), at rest on the ground (a ground cart can be connected), and the
     pneumatic sources the crew has selected (engine_bleed: per engine; None: every engine's
-    bleed valve open, the normal in-flight configuration)."""
+    bleed valve open, the normal in-flight configuration), and whether the airplane selects the
+    EECs' approach idle (landing flaps or gear down in the air, held a few seconds after
+    touchdown: plugin/propulsion.py)."""
     on_ground: bool = False
     at_rest: bool = False
     apu_bleed: bool = True
     ground_air: bool = False
     engine_bleed: tuple | None = None
+    approach: bool = False
 
 
 # ------------------------------------------------------------------------------ inputs
@@ -67,11 +70,16 @@ class FlightCondition(NamedTuple):
 class EngineCommand(NamedTuple):
     """The crew's controls for one engine. lever: the engine-native power lever (gexx: PLA, a
     corrected-speed demand in %, 70..100; turbofans: 0..1). starter: open the start valve (it
-    closes by itself at cut-out). cutoff: fuel lever at cutoff."""
+    closes by itself at cut-out). cutoff: fuel lever at cutoff. on_ground and approach: the
+    airplane's discretes the EEC reads for its idle (weight on wheels: ground idle, else flight
+    idle; approach idle selected: flaps in a landing position or gear down). An engine given no
+    airplane (a bare model) is on the ground: ground idle, as an engine on a test bed."""
     lever: float
     starter: bool = False
     ignition: bool = False
     cutoff: bool = False
+    on_ground: bool = True
+    approach: bool = False
 
 
 class Loads(NamedTuple):
@@ -218,11 +226,12 @@ def engine_inputs(lever: float, p2_psia: float, t2_degR: float, pamb_psia: float
                   v0_ft_s: float = 0.0, mach: float = 0.0, *, bleed_frac: float = 0.0,
                   offtake_hp: float = 0.0, starter: bool = False, ignition: bool = False,
                   cutoff: bool = False, start_air_psia: float | None = None,
-                  fuel: bool = True, health: Health = NEW,
+                  fuel: bool = True, health: Health = NEW, on_ground: bool = True,
+                  approach: bool = False,
                   sensed: Sensed = TRUE_SENSORS, faults: Faults = NO_FAULTS) -> EngineInputs:
     """EngineInputs from flat keywords (tests, the engine command line, generators)."""
     return EngineInputs(FlightCondition(p2_psia, t2_degR, pamb_psia, v0_ft_s, mach),
-                        EngineCommand(lever, starter, ignition, cutoff),
+                        EngineCommand(lever, starter, ignition, cutoff, on_ground, approach),
                         Loads(bleed_frac, offtake_hp), Supply(fuel, start_air_psia), health, sensed,
                         faults)
 

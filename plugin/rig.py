@@ -173,6 +173,7 @@ def run(engine: str, model, inp: EngineInputs, events: list[Event], until_s: flo
     parts: rig_parts(engine, model), when already loaded."""
     warn = warn or (lambda m: None)
     on_ground = (inp.flight.mach == 0.0) if on_ground is None else on_ground
+    inp = with_command(inp, on_ground=on_ground)      # the EEC's idle: ground or flight idle
     rig = Rig(engine, model, on_ground, quiet=quiet, parts=parts)
     pending = sorted(events, key=lambda e: e.time_s)
     while pending and pending[0].time_s - dt_s / 2 <= 0.0:

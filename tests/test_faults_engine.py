@@ -226,13 +226,14 @@ def test_alternate_mode_in_cruise_holds_thrust_within_10_pct(fan, cruise):
 
 
 def test_alternate_mode_does_not_govern_on_n1(fan, cruise):
-    """An N1 reading 10 % low: in normal mode the EEC speeds the fan up to match it; in
-    alternate mode the N2 governor holds the engine where it was."""
+    """An N1 reading 10 % low: in normal mode the EEC speeds the fan up to match it (its N2
+    demand's trim; at FL350 the acceleration schedule's top, corrected N2 about 111 %, stops it
+    near N1 105 %); in alternate mode the N2 governor holds the engine where it was."""
     inp, s, o0 = cruise
     low = Sensed(n1_pct=0.9 * o0.n1_pct)
     _, normal = run(fan, s, inp._replace(sensed=low), 5.0)
     _, alt = run(fan, s, inp._replace(sensed=low, faults=Faults(n1_control_lost=True)), 5.0)
-    assert normal[-1].n1_pct > 1.05 * o0.n1_pct
+    assert normal[-1].n1_pct > 1.035 * o0.n1_pct
     assert abs(alt[-1].n1_pct / o0.n1_pct - 1.0) < 0.01
 
 

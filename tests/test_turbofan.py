@@ -10,7 +10,7 @@ import pytest
 from conftest import csv_rows, cli
 from plugin.atmosphere import flight_condition
 from plugin.engines import load_engine
-from plugin.interfaces import engine_inputs, with_lever
+from plugin.interfaces import engine_inputs, with_command, with_lever
 from plugin.metrics import response_times
 from plugin.units import S_PER_H
 
@@ -58,7 +58,9 @@ def test_cruise_fl350_m080(fan):
     # maximum climb thrust of the class at 35,000 ft / M0.80: roughly a sixth to a fifth of take-off
     assert 8000.0 < top.thrust_lbf < 13000.0
     assert 0.55 <= cruise.wf_pph / cruise.thrust_lbf <= 0.62
-    assert 0.55 <= top.wf_pph / top.thrust_lbf <= 0.62
+    # maximum climb at the FCOM's N1 (ratings.toml; corrected N1 108 %, above the design speed
+    # the fan is less efficient): a little above cruise's
+    assert 0.55 <= top.wf_pph / top.thrust_lbf <= 0.65
 
 
 GRID = list(itertools.product((0.0, 20000.0, 35000.0), (0.0, 0.5, 0.8), (0.0, 0.5, 1.0)))
@@ -128,7 +130,9 @@ def test_steady_state_anywhere(fan):
 
 
 def slam(model, dt, t_end=24.0, check_converged=False):
-    inp0 = at(model, 0.0, 0.0, 0.0)
+    """14 CFR 33.73(b): from the minimum flight idle lever position, static, sea level (flight
+    idle: N2 61.6 %, the CF6's minimum idle in the air; on the ground it idles lower)."""
+    inp0 = with_command(at(model, 0.0, 0.0, 0.0), on_ground=False)
     s, _ = model.initial_state(inp0)
     rows, worst = [], 0.0
     for k in range(1, int(round(t_end / dt)) + 1):
@@ -190,7 +194,8 @@ def test_slam_acceleration_meets_33_73(reference_slam):
     assert 3.0 <= t95 <= 5.0
     assert f[(t > 8) & (t < 12)].max() < 1.02 * RATED_LBF       # no large thrust overshoot
     assert rows[:, 3].max() < 112.5                              # N2 stays under its red line
-    assert f[-1] < 0.1 * RATED_LBF and idle < 0.06 * RATED_LBF   # back towards idle
+    # from flight idle (6 % of rated thrust: 33.73(b) allows up to 15 %) and back towards it
+    assert f[-1] < 0.1 * RATED_LBF and idle < 0.08 * RATED_LBF
 
 
 @pytest.mark.parametrize("dt", [1.0 / 240.0, 1.0 / 60.0, 1.0 / 30.0])

@@ -66,8 +66,11 @@ def add_parser(sub) -> None:
                          "off: engine at rest at the engine-face temperature, fuel lever at "
                          "cutoff (keys starter, ignition, cutoff=0, start_air_psia start it)")
     ap.add_argument("--on-ground", type=int, choices=(0, 1), dest="on_ground",
-                    help="1: on the ground (the reverser may deploy, a ground cart connects at "
-                         "rest); default 1 at Mach 0, else 0")
+                    help="1: on the ground (ground idle; the reverser may deploy, a ground cart "
+                         "connects at rest); 0: in the air (flight idle); default 1 at Mach 0, "
+                         "else 0")
+    ap.add_argument("--approach", type=int, choices=(0, 1), default=0,
+                    help="1: the airplane selects approach idle (landing flaps or gear down)")
     ap.add_argument("--dt", type=float, help="engine step in s (default: the engine's native step)")
     ap.add_argument("--until", type=float, default=0.0, help="end time in s (default 0)")
     ap.add_argument("--at", nargs="+", action="append", default=[], metavar="T KEY=VALUE",
@@ -212,8 +215,9 @@ def run(args) -> int:
     # an engine at rest starts with its lever at idle (a start to take-off power is asked for by
     # an event), a running one at its default lever
     lever0 = model.lever_range[0] if args.init == "off" else model.lever_default
-    inp = with_command(base, lever=lever0, cutoff=args.init == "off")
-    on_ground = (inp.flight.mach == 0.0) if args.on_ground is None else bool(args.on_ground)
+    on_ground = (base.flight.mach == 0.0) if args.on_ground is None else bool(args.on_ground)
+    inp = with_command(base, lever=lever0, cutoff=args.init == "off", on_ground=on_ground,
+                       approach=bool(args.approach))
     inst = Rig(args.engine, model, on_ground)
     # events at or before the first step's start set the initial condition
     pending = list(events)

@@ -759,12 +759,14 @@ class TurbofanAdapter:
                       w36=w31)
         return params, anchor
 
-    idle_fixed = True           # the EEC's minimum physical N2
+    idle_fixed = True           # the EEC's minimum physical N2 (ground idle) for the hand-down
 
     @staticmethod
-    def idle_n2_rpm(eng, inp: EngineInputs) -> float:
-        p = eng.full.p
-        return p.control.n2_min_pct / 100.0 * p.n2_design_rpm
+    def idle_n2_rpm(eng, inp: EngineInputs | None) -> float:
+        """The idle in force (ground, flight or approach idle); without inputs ground idle."""
+        c = eng.full.p.control
+        pct = c.n2_min_pct if inp is None else c.idle_n2_pct(inp)
+        return pct / 100.0 * eng.full.p.n2_design_rpm
 
     @staticmethod
     def speeds(s):

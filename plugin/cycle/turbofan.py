@@ -137,6 +137,7 @@ class TurbofanState(NamedTuple):
     egt_degR: float
     last_out: object = None     # outputs of the last evaluation: held if a step fails
     ctrl_elapsed_s: float = 0.0 # time since the EEC last ran
+    ctrl_trim: float = 0.0      # control: the N2 demand's trim (fraction of design N2)
 
 
 class TurbofanOutputs(NamedTuple):
@@ -480,7 +481,7 @@ class TurbofanEngine:
         n2 = s.n2_rpm + s.n2dot_rpm_s * dt_s
         tm = s.tm_burner_degR + s.qpc_btu_s * dt_s / p.soak_metal_capacity_btu_degR
         elapsed = s.ctrl_elapsed_s + dt_s
-        wf, ru = s.wf_pph, s.ctrl_ru
+        wf, ru, trim = s.wf_pph, s.ctrl_ru, s.ctrl_trim
         fa = inp.faults
         faulted = fa is not NO_FAULTS
         if faulted:
@@ -488,9 +489,9 @@ class TurbofanEngine:
             n1 = n1 if n1 > MIN_SPEED_RPM else MIN_SPEED_RPM
             n2 = n2 if n2 > MIN_SPEED_RPM else MIN_SPEED_RPM
         if elapsed >= p.control.sample_period_s - 1e-9:      # the EEC runs on its own frame
-            wf, ru = p.control.step(inp, elapsed, n1, n2, s.n1dot_rpm_s, s.n2dot_rpm_s,
-                                    s.p3_psia, s.egt_degR, s.ctrl_ru, p.n1_design_rpm,
-                                    p.n2_design_rpm)
+            wf, ru, trim = p.control.step(inp, elapsed, n1, n2, s.n1dot_rpm_s,
+                                          s.n2dot_rpm_s, s.p3_psia, s.egt_degR, ru, trim,
+                                          p.n1_design_rpm, p.n2_design_rpm)
             elapsed = 0.0
             if faulted:
                 # metered: the EEC's command times the valve's error, capped at what the pump
@@ -537,7 +538,7 @@ class TurbofanEngine:
         out = ev.out._replace(passes=p.balance_passes + (N_BAL + 1 if refreshed else 0))
         new = TurbofanState(n1, n2, ev.n1dot, ev.n2dot, tm, ev.qpc, ev.hl_hpt, ev.hl_lpt,
                             ev.idx_hpt, ev.idx_lpt, x, jac, jinv, wf, ru,
-                            out.p3_psia, out.t45_degR, out, elapsed)
+                            out.p3_psia, out.t45_degR, out, elapsed, trim)
         return new, out
 
     def _limited(self, x, dx):
@@ -644,7 +645,7 @@ class TurbofanEngine:
         z = list(p.x_design) + [p.n1_design_rpm, p.n2_design_rpm, p.wf_design_pph,
                                 p.hl_hpt_design, p.hl_lpt_design]
         if inp == d_inp:
-            return self._state_at(z, inp)
+            return self._state_at(z, inp, "n1")
         loop = "n1"
         fl, ld = inp.flight, inp.loads
         a_vec = (1.0, d_inp.flight.p2_psia, T_SL_DEGR, P_SL_PSIA, 0.0, 0.0, 0.0)
@@ -658,7 +659,8 @@ class TurbofanEngine:
                                                      for a, b in zip(a_vec, b_vec))
             h = health if health is NEW else Health(*(1.0 + f_new * (v - 1.0) for v in health))
             mid = engine_inputs(lev, p2, t2, pamb, v0, fl.mach, bleed_frac=bleed,
-                                offtake_hp=offtake, health=h)
+                                offtake_hp=offtake, health=h, on_ground=inp.command.on_ground,
+                                approach=inp.command.approach)
             try:
                 z, loop = self._steady_point(z, mid, loop, tol if f_new >= 1.0 else 1e-8)
             except RuntimeError:
@@ -668,7 +670,7 @@ class TurbofanEngine:
                 continue
             f = f_new
             df = min(1.0 / 12.0, df * 1.5)
-        return self._state_at(z, inp)
+        return self._state_at(z, inp, loop)
 
     def _steady_point(self, z0, inp, loop0, tol):
         """Steady state near z0 with the governing loop that the control's selection admits."""
@@ -708,7 +710,7 @@ class TurbofanEngine:
         except RuntimeError as exc:
             raise RuntimeError(f"{self.p.name}: {exc}") from None
 
-    def _state_at(self, z, inp):
+    def _state_at(self, z, inp, loop):
         p = self.p
         x = tuple(float(v) for v in z[:6])
         n1, n2, wf, hl_h, hl_l = (float(v) for v in z[6:])
@@ -719,5 +721,7 @@ class TurbofanEngine:
         out = ev.out._replace(passes=0)
         s = TurbofanState(n1, n2, ev.n1dot, ev.n2dot, tm, ev.qpc, hl_h, hl_l, ev.idx_hpt,
                           ev.idx_lpt, x, jac, _inverse(jac), wf, wf / out.p3_psia,
-                          out.p3_psia, out.t45_degR, out)
+                          out.p3_psia, out.t45_degR, out, 0.0,
+                          p.control.steady_trim(loop, inp, out, p.n1_design_rpm,
+                                                p.n2_design_rpm))
         return s, out

@@ -11,11 +11,12 @@ exactly this point.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from ..config import ConfigError, Section, load, num, nums, open_named
 from ..control.fadec import TurbofanControl
+from ..control.ratings import load_ratings
 from ..units import BTU_S_PER_HP, P_SL_PSIA, T_SL_DEGR, degC_to_degR
 from .compressor import CompressorMap
 from .gas import GasModel
@@ -207,6 +208,8 @@ def load_turbofan(folder: Path, top: Section) -> TurbofanEngine:
     cmap = CompressorMap.from_section(open_named(folder, files, "compressor_map"))
     tmap = TurbineMap.from_section(open_named(folder, files, "turbine_map"))
     control = TurbofanControl.from_section(open_named(folder, files, "control"))
+    if files.has("ratings"):
+        control = replace(control, ratings=load_ratings(open_named(folder, files, "ratings")))
     files.finish()
     sec = top.section("design")
     d = load(Design, sec)

@@ -76,10 +76,11 @@ def cruise_point(eng, iterations: int = 25) -> dict:
 
 
 def slam(eng) -> list[tuple[float, float, float]]:
-    """(t, thrust lbf, N1 %) at the engine's native step: sea level static, idle, throttle 1 at
-    SLAM_UP_S, idle again at SLAM_DOWN_S; row k at the end of step k."""
+    """(t, thrust lbf, N1 %) at the engine's native step: sea level static, flight idle (14 CFR
+    33.73(b) starts from the minimum flight idle lever position), throttle 1 at SLAM_UP_S, idle
+    again at SLAM_DOWN_S; row k at the end of step k."""
     dt = eng.p.native_dt_s
-    inp0 = inputs_at(eng, 0.0, 0.0, eng.lever_from_throttle(0.0))
+    inp0 = inputs_at(eng, 0.0, 0.0, eng.lever_from_throttle(0.0), on_ground=False)
     s, d = eng.initial_state(inp0)
     rows = [(0.0, float(d.thrust_lbf), float(d.n1_pct))]
     up, down = eng.lever_from_throttle(1.0), eng.lever_from_throttle(0.0)

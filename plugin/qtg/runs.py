@@ -8,7 +8,10 @@ from ..interfaces import EngineInputs, engine_inputs, outputs, with_command
 
 def inputs_at(model, alt_ft: float, mach: float, lever: float, disa_degR: float = 0.0,
               **kw) -> EngineInputs:
+    """The engine's inputs at a flight condition: on the ground (ground idle) at Mach 0, in the
+    air (flight idle) otherwise, unless on_ground is given."""
     fc = flight_condition(alt_ft, mach, disa_degR, model.p.inlet_recovery)
+    kw.setdefault("on_ground", mach == 0.0)
     return engine_inputs(lever, fc.p2_psia, fc.t2_degR, fc.pamb_psia, fc.v0_ft_s, fc.mach, **kw)
 
 

@@ -25,8 +25,8 @@ P60 = "14 CFR Part 60 Appendix A 1.f.1/1.f.2 (plausibility.md)"
 CASES = {
     # id, title, condition text, (alt ft, Mach), lever before -> after, run length s
     "part60-1f1-accel": ("Acceleration, approach idle to go-around (Part 60 1.f.1)",
-                         "1,500 ft, M0.25 (about 165 KCAS), ISA; throttle idle -> 1 (TO/GA) at 1 s; "
-                         "the engine's one idle stands for approach idle (no approach idle yet)",
+                         "1,500 ft, M0.25 (about 165 KCAS), ISA, approach idle selected (landing "
+                         "flaps); throttle idle -> 1 (TO/GA) at 1 s",
                          (1500.0, 0.25), (0.0, 1.0), 16.0),
     "part60-1f2-decel": ("Deceleration from take-off (Part 60 1.f.2)",
                          "sea level static, ISA; throttle 1 (take-off) -> idle at 1 s",
@@ -37,7 +37,8 @@ CASES = {
 def _run(ctx, model: str, case: str):
     _, _, (alt, mach), (lo, hi), until = CASES[case]
     eng = ctx.engine(ENGINE, model)
-    rows = fly(eng, inputs_at(eng, alt, mach, lo), [(SLAM_AT_S, dict(lever=hi))], until)
+    rows = fly(eng, inputs_at(eng, alt, mach, lo, approach=case == "part60-1f1-accel"),
+               [(SLAM_AT_S, dict(lever=hi))], until)
     return rows
 
 

@@ -155,6 +155,8 @@ def _idle_moved(at, frac: float):
     c = at.p.control
     return type(at)(replace(at.p, control=replace(
         c, n2_min_pct=c.n2_min_pct * frac, n1c_idle_pct=c.n1c_idle_pct * frac,
+        flight_idle_n2_pct=tuple(v * frac for v in c.flight_idle_n2_pct),
+        approach_idle_n2_pct=tuple(v * frac for v in c.approach_idle_n2_pct),
         wf_min_pph=0.5 * c.wf_min_pph, ru_decel=tuple(0.5 * v for v in c.ru_decel))))
 
 

@@ -160,6 +160,7 @@ class TFState(NamedTuple):
     last_out: object = None
     b_n2: tuple = ()        # the schedules at this state's speeds (on N2, on N1), as evaluated
     b_n1: tuple = ()        # when it was made: the next step starts from them
+    ctrl_trim: float = 0.0  # the EEC's N2 demand trim (plugin/control/fadec.py)
 
 
 class TFOutputs(NamedTuple):
@@ -341,6 +342,7 @@ class TFEngine:
                 else:
                     hi = mid
             s, out = self.state_at(inp, 0.5 * (lo + hi))
+            s = s._replace(ctrl_trim=c.steady_trim(loop, inp, out, n1d, n2d))
             last = (s, out)
             if c.steady_admissible(loop, inp, out, n1d, n2d):
                 return s, out
@@ -387,15 +389,16 @@ class TFEngine:
         p = self.p
         c = p.control
         elapsed = s.ctrl_elapsed_s + dt_s
-        wf, ru = s.wf_pph, s.ctrl_ru
+        wf, ru, trim = s.wf_pph, s.ctrl_ru, s.ctrl_trim
         fl, ld = inp.flight, inp.loads
         th = fl.t2_degR / T_SL_DEGR
         rth = math.sqrt(th)
         if elapsed >= c.sample_period_s - 1e-9:                # the EEC on its own frame
             n1 = s.n1c * rth * p.n1_design_rpm / 100.0
             n2 = s.n2c * rth * p.n2_design_rpm / 100.0
-            wf, ru = c.step(inp, elapsed, n1, n2, s.n1dot_rpm_s, s.n2dot_rpm_s, s.p3_psia,
-                            s.egt_degR, ru, p.n1_design_rpm, p.n2_design_rpm)
+            wf, ru, trim = c.step(inp, elapsed, n1, n2, s.n1dot_rpm_s, s.n2dot_rpm_s,
+                                  s.p3_psia, s.egt_degR, ru, trim, p.n1_design_rpm,
+                                  p.n2_design_rpm)
             elapsed = 0.0
         de = fl.p2_psia / P_SL_PSIA
         w = self._weights(inp)
@@ -441,7 +444,7 @@ class TFEngine:
         b1n = self._on_n1(w, n1c)
         out = self._out(inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1n)
         new = TFState(n1c, n2c, x1, x2, tmc, b2[I_TM], wf, ru, n1dot, n2dot, out.p3_psia,
-                      out.t45_degR, elapsed, out, b2, b1n)
+                      out.t45_degR, elapsed, out, b2, b1n, trim)
         return new, out
 
     def _out(self, inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1):
