@@ -172,6 +172,9 @@ class Flight:
         if inst.reference_height_on_gear_ft is not None:
             bridge.radio_ground_agl_ft = inst.reference_height_on_gear_ft \
                 + inst.radio_altitude_ground_ft
+        bridge.approach_flaps_deg = inst.approach_flaps_deg
+        bridge.approach_gear_down = inst.approach_gear_down
+        prop.approach_hold_s = inst.approach_hold_s
         bridge.run()                       # the script's events at t = 0 are applied here
         trim = opts.trim or bridge.trim_requested()
         if trim:

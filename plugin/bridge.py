@@ -116,6 +116,13 @@ PNEUMATIC_INPUTS = (
 PNEUMATIC_DEFAULTS = {"pneumatic/apu-bleed-cmd": 1.0, "pneumatic/ground-air-cmd": 0.0,
                       "pneumatic/engine-bleed-cmd[{i}]": 1.0}
 DUCT = ("pneumatic/duct-pressure-psig", "out", "psig", "0..100", "start-air duct pressure")
+# what selects the EECs' approach idle (installation.toml [approach_idle]): JSBSim's own
+APPROACH = (("fcs/flap-pos-deg", "in", "deg", "0..90",
+             "trailing-edge flap position: at or beyond installation.toml [approach_idle] flaps_deg "
+             "in the air, the EECs' approach idle"),
+            ("gear/gear-pos-norm", "in", "-", "0..1",
+             "landing gear position: down (1) in the air selects approach idle where "
+             "[approach_idle] gear_down = 1"))
 GROUND = ("gear/wow", "in", "-", "0/1",
           "JSBSim's weight on wheels (any gear unit), or a radio altitude (position/h-agl-ft less "
           "installation.toml [ground]) below 10 ft: on the ground (reverser interlock)")
@@ -177,6 +184,8 @@ AUTOPILOT = (
      "held altitude; 0 = the altitude at engagement (the plug-in latches it)"),
     ("ap/heading-setpoint-deg", "in/out", "deg", "0..360",
      "held heading (360 for north); 0 = the heading at engagement (the plug-in latches it)"),
+    ("ap/vs-limit-fps", "in", "ft/s", "0..100",
+     "the altitude hold's largest climb or descent rate (default 25 ft/s)"),
 )
 # the flight controls each autopilot mode drives (aircraft/B747P/Systems/autopilot.xml)
 AUTOPILOT_SURFACES = (("fcs/elevator-cmd-norm",), ("fcs/aileron-cmd-norm", "fcs/rudder-cmd-norm"))
@@ -341,6 +350,9 @@ class Bridge:
         self.ground_air = node(PNEUMATIC_INPUTS[1][0])
         self.duct = node(DUCT[0])
         self.wow = None                      # JSBSim's own (after the model is loaded)
+        self.flaps = self.gear = None        # likewise; what selects approach idle, if any
+        self.approach_flaps_deg: float | None = None    # installation.toml [approach_idle]
+        self.approach_gear_down = False
         # the height above the runway (position/h-agl-ft) below which the radio altitude reads
         # less than the installation's ground threshold (None: weight on wheels only)
         self.radio_ground_agl_ft: float | None = None
@@ -428,6 +440,10 @@ class Bridge:
         self.tanks = tuple(self._pm.get_node(n, False) for n in names if self._pm.hasNode(n))
         if self._pm.hasNode(GROUND[0]):
             self.wow = self._pm.get_node(GROUND[0], False)
+        if self._pm.hasNode(APPROACH[0][0]):
+            self.flaps = self._pm.get_node(APPROACH[0][0], False)
+        if self._pm.hasNode(APPROACH[1][0]):
+            self.gear = self._pm.get_node(APPROACH[1][0], False)
         if all(self._pm.hasNode(p) for p, *_ in AUTOPILOT):
             self.ap = tuple(self._pm.get_node(p, False) for p, *_ in AUTOPILOT)
             self.ap_surfaces = tuple(tuple(self._pm.get_node(p, True) for p in names)
@@ -517,14 +533,20 @@ class Bridge:
             n.set_double_value(float(m))
 
     def side(self) -> AircraftSide:
-        """On the ground (any gear unit's weight on wheels), at rest, the pneumatic sources."""
+        """On the ground (any gear unit's weight on wheels), at rest, the pneumatic sources,
+        and whether the landing configuration (flaps, gear) asks approach idle."""
         on_ground = (self.wow is not None and self.wow.get_double_value() >= 0.5) or (
             self.radio_ground_agl_ft is not None
             and self._agl.get_double_value() < self.radio_ground_agl_ft)
+        approach = (self.approach_flaps_deg is not None and self.flaps is not None
+                    and self.flaps.get_double_value() >= self.approach_flaps_deg) or (
+            self.approach_gear_down and self.gear is not None
+            and self.gear.get_double_value() >= 0.99)
         return AircraftSide(on_ground, on_ground and self._vg.get_double_value() < AT_REST_FPS,
                             self.apu_bleed.get_double_value() >= 0.5,
                             self.ground_air.get_double_value() >= 0.5,
-                            tuple(e.bleed.get_double_value() >= 0.5 for e in self.engines))
+                            tuple(e.bleed.get_double_value() >= 0.5 for e in self.engines),
+                            approach)
 
     def _switch(self, i: int, what: str, node) -> bool:
         v = node.get_double_value()
@@ -584,7 +606,7 @@ class Bridge:
         modes (as ap_modes())."""
         if not self.ap:
             return 0.0, 0.0
-        alt_hold, hdg_hold, alt_set, hdg_set = self.ap
+        alt_hold, hdg_hold, alt_set, hdg_set = self.ap[:4]
         modes = (alt_hold.get_double_value(), hdg_hold.get_double_value())
         for k, (v, setp, now) in enumerate(((modes[0], alt_set, self._h),
                                             (modes[1], hdg_set, self._psi))):

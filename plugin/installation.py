@@ -22,6 +22,12 @@ class Installation:
     # altitude below which the aircraft counts as on the ground (None: weight on wheels only)
     reference_height_on_gear_ft: float | None = None
     radio_altitude_ground_ft: float = 10.0
+    # [approach_idle]: the EECs' approach idle is selected in the air with the trailing-edge flaps
+    # at or beyond flaps_deg or (gear_down) the gear down, and held hold_s after touchdown (None:
+    # the aircraft gives no approach idle)
+    approach_flaps_deg: float | None = None
+    approach_gear_down: bool = False
+    approach_hold_s: float = 0.0
 
 
 def load_installation(aircraft: str) -> Installation:
@@ -55,5 +61,13 @@ def load_installation(aircraft: str) -> Installation:
         ref_h = gs.take_float("reference_height_on_gear_ft", 0.0, 100.0)
         radalt = gs.take_float("radio_altitude_ground_ft", 0.0, 100.0)
         gs.finish()
+    flaps, gear, hold = None, False, 0.0
+    if top.has("approach_idle"):
+        ap = top.section("approach_idle")
+        flaps = ap.take_float("flaps_deg", 0.0, 90.0)
+        gear = ap.take_float("gear_down", 0.0, 1.0) >= 0.5
+        hold = ap.take_float("hold_after_touchdown_s", 0.0, 60.0)
+        ap.finish()
     top.finish()
-    return Installation(aircraft, tuple(types), tuple(tanks), model, budget, ref_h, radalt)
+    return Installation(aircraft, tuple(types), tuple(tanks), model, budget, ref_h, radalt,
+                        flaps, gear, hold)

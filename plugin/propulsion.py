@@ -89,6 +89,11 @@ class Propulsion:
         self.systems: list = [None] * n             # InstalledOutputs per engine
         self.duct_psig = 0.0
         self.side = AircraftSide()
+        # the EECs' discretes (on the ground, approach idle), and approach idle's hold after
+        # touchdown (installation.toml [approach_idle] hold_after_touchdown_s; set by the flight)
+        self.approach_hold_s = 0.0
+        self._hold_left_s = 0.0
+        self._eec = (False, False)
         self._duct_side = None                      # the side the duct was last computed for
         self._donor = _NO_DONOR                     # (engine, air lbm/s) bled for the starters
         self._duct_age_s = 0.0
@@ -136,10 +141,13 @@ class Propulsion:
     def _inputs(self, i: int, m, fc: FlightCondition, c: Controls, fuel: bool,
                 loads: Loads = Loads()) -> EngineInputs:
         last = self._commands[i]
-        if last is None or last[1] is not m or last[0] != c:   # the crew moved something
+        eec = self._eec
+        if last is None or last[1] is not m or last[0] != c or last[3] != eec:
+            # the crew moved something, or the airplane's discretes changed
             cmd = EngineCommand(m.lever_from_throttle(c.throttle_norm), c.starter, c.ignition,
-                                c.cutoff or c.fire_handle)     # the handle shuts the fuel off
-            self._commands[i] = (c, m, cmd)
+                                c.cutoff or c.fire_handle,      # the handle shuts the fuel off
+                                eec[0], eec[1])
+            self._commands[i] = (c, m, cmd, eec)
         else:
             cmd = last[2]
         inp = EngineInputs(fc, cmd, loads, _SUPPLIED if fuel else _DRY)
@@ -152,6 +160,16 @@ class Propulsion:
                     self.warn(f"engine {i}: {msg} (said once)")
         return out
 
+    def _eec_discretes(self, side: AircraftSide, dt_s: float) -> tuple[bool, bool]:
+        """(on the ground, approach idle) for the EECs: approach idle as the airplane selects it
+        in the air, held approach_hold_s after a touchdown with it selected, then ground idle."""
+        if not side.on_ground:
+            self._hold_left_s = self.approach_hold_s if side.approach else 0.0
+            return False, side.approach
+        held = self._hold_left_s > 0.0
+        self._hold_left_s = max(0.0, self._hold_left_s - dt_s)
+        return True, held
+
     # ------------------------------------------------------------- start
     def start(self, amb: Ambient, controls: list[Controls], running: list[bool],
               tank_lbm: list[float] | None = None,
@@ -159,6 +177,8 @@ class Propulsion:
         """Every engine's initial state: balanced at its throttle where running, else at rest
         with its fuel lever at cutoff (until the crew opens it); its systems settled on it."""
         side = self.side = side or self.side
+        self._hold_left_s = 0.0
+        self._eec = self._eec_discretes(side, 0.0)
         for i in range(self.n):
             if not running[i] and not self.low_speed(i):
                 raise ValueError(f"engine {i}: set-running is 0, and {self.engine(i).p.name} has "
@@ -248,6 +268,7 @@ class Propulsion:
         forces in self.forces_lbf."""
         self.t_s = t_s
         side = self.side = side or self.side
+        self._eec = self._eec_discretes(side, dt_s)
         self._duct_age_s += dt_s
         if self._duct_age_s >= DUCT_PERIOD_S or side != self._duct_side or any(
                 c.starter for c in controls) or any(

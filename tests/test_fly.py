@@ -71,7 +71,7 @@ def test_icd_and_bridge_agree():
     documented = {r[0]: tuple(c.strip() for c in r[1:]) for r in rows}
     tables = bridge.ENGINE_COMMANDS + bridge.ENGINE_OUTPUTS + (bridge.FORCE,) + bridge.SIMULATION \
         + bridge.AUTOPILOT + bridge.SYSTEM_OUTPUTS + bridge.PNEUMATIC_INPUTS \
-        + (bridge.DUCT, bridge.GROUND) + bridge.FLIGHT_INPUTS + (bridge.TANK,) \
+        + (bridge.DUCT, bridge.GROUND) + bridge.APPROACH + bridge.FLIGHT_INPUTS + (bridge.TANK,) \
         + (bridge.MALFUNCTION, bridge.MALFUNCTION_MASK)
     assert documented == {t[0]: tuple(t[1:]) for t in tables}
     from plugin.interfaces import outputs
