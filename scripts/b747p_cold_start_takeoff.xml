@@ -4,7 +4,9 @@
     engines are started in sequence 3, 2, 1, 0 (starter and ignition, fuel at 20 % N2, short of
     maximum motoring at about 22 %; starter and ignition off once stabilised at idle), then
     take-off thrust, brakes off, rotation at 155 kt, gear up at 400 ft and an autopilot climb to
-    5,000 ft (climb thrust from 800 ft). The README's main job.</description>
+    5,000 ft at climb thrust (the lever's climb point, 0.8, from 800 ft; the autopilot's climb
+    rate up to 3,600 ft/min: about 240 kt), thrust back at 4,800 ft to level off near 250 kt.
+    The README's main job.</description>
   <use aircraft="B747P" initialize="reset00"/>
   <run start="0.0" end="420.0" dt="0.008333333333333333">
     <event name="cold and dark, parking brake set">
@@ -106,15 +108,23 @@
       <condition>position/h-agl-ft ge 400</condition>
       <set name="gear/gear-cmd-norm" value="0"/>
       <set name="ap/altitude-setpoint-ft" value="5000"/>
+      <set name="ap/vs-limit-fps" value="60"/>
       <set name="ap/altitude-hold" value="1"/>
       <set name="ap/heading-hold" value="1"/>
     </event>
     <event name="climb thrust at 800 ft">
       <condition>position/h-agl-ft ge 800</condition>
-      <set name="fcs/throttle-cmd-norm[0]" value="0.6" action="FG_RAMP" tc="5"/>
-      <set name="fcs/throttle-cmd-norm[1]" value="0.6" action="FG_RAMP" tc="5"/>
-      <set name="fcs/throttle-cmd-norm[2]" value="0.6" action="FG_RAMP" tc="5"/>
-      <set name="fcs/throttle-cmd-norm[3]" value="0.6" action="FG_RAMP" tc="5"/>
+      <set name="fcs/throttle-cmd-norm[0]" value="0.8" action="FG_RAMP" tc="5"/>
+      <set name="fcs/throttle-cmd-norm[1]" value="0.8" action="FG_RAMP" tc="5"/>
+      <set name="fcs/throttle-cmd-norm[2]" value="0.8" action="FG_RAMP" tc="5"/>
+      <set name="fcs/throttle-cmd-norm[3]" value="0.8" action="FG_RAMP" tc="5"/>
+    </event>
+    <event name="levelling off at 5,000 ft: thrust back for about 250 kt">
+      <condition>position/h-sl-ft ge 4800</condition>
+      <set name="fcs/throttle-cmd-norm[0]" value="0.5" action="FG_RAMP" tc="5"/>
+      <set name="fcs/throttle-cmd-norm[1]" value="0.5" action="FG_RAMP" tc="5"/>
+      <set name="fcs/throttle-cmd-norm[2]" value="0.5" action="FG_RAMP" tc="5"/>
+      <set name="fcs/throttle-cmd-norm[3]" value="0.5" action="FG_RAMP" tc="5"/>
     </event>
   </run>
 </runscript>

@@ -74,12 +74,16 @@ def test_readme_first_command_runs_the_main_job(tmp_path):
     assert t_run[3] < t_run[2] < t_run[1] < t_run[0]
     for prev, i in ((None, 3), (3, 2), (2, 1), (1, 0)):
         assert t_run[i] - (2.0 if prev is None else t_run[prev]) < 90.0
-    # then a take-off and a climb on all four
+    # then a take-off and a climb at climb thrust to 5,000 ft, levelled off near 250 kt, as the
+    # README says
     last = rows[-1]
     assert all(float(last[ph.format(i)]) == 4.0 for i in range(4))
-    assert float(last["position/h-sl-ft"]) > 1500.0
-    assert 180.0 < float(last["velocities/vc-kts"]) < 340.0
-    assert float(last["velocities/vg-fps"]) > 250.0
+    assert float(last["position/h-sl-ft"]) == pytest.approx(5000.0, abs=200.0)
+    assert 220.0 < float(last["velocities/vc-kts"]) < 280.0
+    climb = [r for r in rows if 1500.0 < float(r["position/h-sl-ft"]) < 4000.0]
+    n1 = "propulsion/engine[{}]/n1"             # climb thrust: the rating's N1 (about 94-95 %)
+    assert climb and all(93.0 < float(r[n1.format(i)]) < 97.0 for r in climb for i in range(4))
+    assert "altitude 49" in proc.stdout or "altitude 50" in proc.stdout    # the summary says so
 
 
 @pytest.mark.slow

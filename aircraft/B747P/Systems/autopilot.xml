@@ -3,12 +3,15 @@
      heading hold through bank on the ailerons, and sideslip-zeroing rudder for an engine out.
      ap/altitude-hold and ap/heading-hold (0/1) engage them; the plug-in latches the altitude
      and heading at the moment of engagement into ap/altitude-setpoint-ft and
-     ap/heading-setpoint-deg unless a script has set those. -->
+     ap/heading-setpoint-deg unless a script has set those. The altitude hold climbs or descends
+     towards its setpoint at most ap/vs-limit-fps (default 25 ft/s, 1,500 ft/min); a climb at
+     climb thrust needs more (a 747 climbs at 3,000-4,000 ft/min at 250 kt near sea level). -->
 <system name="B747P autopilot">
   <property value="0">ap/altitude-hold</property>
   <property value="0">ap/heading-hold</property>
   <property value="0">ap/altitude-setpoint-ft</property>
   <property value="0">ap/heading-setpoint-deg</property>
+  <property value="25">ap/vs-limit-fps</property>
 
   <channel name="altitude hold">
     <summer name="ap/altitude-error-ft">
@@ -18,7 +21,7 @@
     <pure_gain name="ap/vs-command-fps">
       <input>ap/altitude-error-ft</input>
       <gain>0.08</gain>
-      <clipto><min>-25</min><max>25</max></clipto>
+      <clipto><min>-ap/vs-limit-fps</min><max>ap/vs-limit-fps</max></clipto>
     </pure_gain>
     <summer name="ap/vs-error-fps">
       <input>ap/vs-command-fps</input>
