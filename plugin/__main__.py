@@ -1,18 +1,19 @@
-"""Command line: python -m plugin {engine, bench, fly, tf-generate, qtg, instructor, view} ..."""
+"""Command line: python -m plugin {engine, ratings, bench, fly, tf-generate, qtg, instructor,
+view} ..."""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from .cli import bench, engine, fly, instructor, qtg, tf_generate, view
+from .cli import bench, engine, fly, instructor, qtg, ratings, tf_generate, view
 
 
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m plugin",
                                  description="Real-time propulsion plug-in for JSBSim")
     sub = ap.add_subparsers(dest="command", required=True)
-    for cmd in (engine, bench, fly, tf_generate, qtg, instructor, view):
+    for cmd in (engine, ratings, bench, fly, tf_generate, qtg, instructor, view):
         cmd.add_parser(sub)
     return ap
 
