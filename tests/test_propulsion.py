@@ -102,13 +102,13 @@ def test_switch_below_idle_is_bumpless_and_the_start_goes_on(start, to, t_switch
     while cranking (5 s) or accelerating lit below idle (25 s): the gas path changes from the
     aerothermo low-speed model to the TF's tables or back, thrust and speeds stay within the
     bumpless limits in the switch frame, and the engine reaches idle."""
-    from plugin.interfaces import Controls
+    from plugin.interfaces import AircraftSide, Controls
     from plugin.propulsion import Propulsion
     p = Propulsion(["cf6-class"], None, start)
     amb = sea_level()
     c = Controls(0.0, cutoff=True, starter=True, ignition=True)
     dt = 0.02
-    o = p.start(amb, [c], [False])[0]
+    o = p.start(amb, [c], [False], side=AircraftSide(on_ground=True, at_rest=True))[0]
     t, prev = 0.0, o
     while t < t_switch - 1e-9:
         if t >= 10.0:
