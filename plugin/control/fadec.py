@@ -142,13 +142,16 @@ class TurbofanControl:
         return c
 
     # ------------------------------------------------------------- schedules
-    def n1c_demand_pct(self, lever: float, t2_degR: float, pamb_psia: float) -> float:
-        """The lever's corrected N1 demand (% of design) at this TAT and static pressure."""
+    def n1c_demand_pct(self, lever: float, t2_degR: float, pamb_psia: float,
+                       alt_ft: float | None = None) -> float:
+        """The lever's corrected N1 demand (% of design) at this TAT and static pressure
+        (alt_ft: its pressure altitude, when already known)."""
         r = self.ratings
         if r is None:
             return self.n1c_idle_pct + lever * (self.n1c_max_pct - self.n1c_idle_pct)
-        return r.demand_n1c_pct(lever, self.n1c_idle_pct, t2_degR,
-                                pressure_altitude_ft(pamb_psia))
+        if alt_ft is None:
+            alt_ft = pressure_altitude_ft(pamb_psia)
+        return r.demand_n1c_pct(lever, self.n1c_idle_pct, t2_degR, alt_ft)
 
     def n1_demand_rpm(self, inp, t2_degR: float, n1_design_rpm: float) -> float:
         n1c = self.n1c_demand_pct(inp.command.lever, t2_degR, inp.flight.pamb_psia)
@@ -182,7 +185,7 @@ class TurbofanControl:
         return self.line_n2c_pct(n1c, inp.flight.mach) / 100.0 * n2_design_rpm \
             * math.sqrt(t2_degR / T_SL_DEGR)
 
-    def idle_n2_pct(self, inp) -> float:
+    def idle_n2_pct(self, inp, alt_ft: float | None = None) -> float:
         """The idle in force (physical N2, %): ground idle on the ground; in the air the flight
         idle of this Mach and altitude; approach idle where the airplane selects it (in the air,
         and for a few seconds after touchdown)."""
@@ -192,19 +195,20 @@ class TurbofanControl:
         fl = inp.flight
         table = self.approach_idle_n2_pct if c.approach else self.flight_idle_n2_pct
         v = _bilinear(self.idle_mach, self.idle_alt_ft, table, fl.mach,
-                      pressure_altitude_ft(fl.pamb_psia))
+                      pressure_altitude_ft(fl.pamb_psia) if alt_ft is None else alt_ft)
         return v if v > self.n2_min_pct else self.n2_min_pct
 
-    def _errors(self, inp, t2_degR, n1, n2, egt_degR, n1d, n2d, n1c_dem=None):
+    def _errors(self, inp, t2_degR, n1, n2, egt_degR, n1d, n2d, n1c_dem=None, alt_ft=None):
         """Proportional errors of every loop (positive: the loop wants more fuel); n1c_dem: the
-        lever's corrected N1 demand (%), when already known."""
+        lever's corrected N1 demand (%), alt_ft: the pressure altitude, when already known."""
         if n1c_dem is None:
-            n1c_dem = self.n1c_demand_pct(inp.command.lever, t2_degR, inp.flight.pamb_psia)
+            n1c_dem = self.n1c_demand_pct(inp.command.lever, t2_degR, inp.flight.pamb_psia,
+                                          alt_ft)
         e_n1 = n1c_dem / 100.0 * math.sqrt(t2_degR / T_SL_DEGR) - n1 / n1d
         e_n1max = self.n1_max_pct / 100.0 - n1 / n1d
         e_n2max = self.n2_max_pct / 100.0 - n2 / n2d
         e_egt = (self.egt_max_degR - egt_degR) / 1000.0
-        e_n2min = self.idle_n2_pct(inp) / 100.0 - n2 / n2d
+        e_n2min = self.idle_n2_pct(inp, alt_ft) / 100.0 - n2 / n2d
         return e_n1, e_n2min, e_n1max, e_n2max, e_egt
 
     def step(self, inp, dt_s, n1, n2, n1dot, n2dot, p3_psia, egt_degR, ru, trim, n1d, n2d):
@@ -224,9 +228,10 @@ class TurbofanControl:
                 t2 = sn.t2_degR
             if sn.egt_degR is not None:
                 egt_degR = sn.egt_degR
-        n1c_dem = self.n1c_demand_pct(inp.command.lever, t2, inp.flight.pamb_psia)
+        alt_ft = pressure_altitude_ft(inp.flight.pamb_psia)      # once per step
+        n1c_dem = self.n1c_demand_pct(inp.command.lever, t2, inp.flight.pamb_psia, alt_ft)
         e_n1, e_n2min, e_n1max, e_n2max, e_egt = self._errors(inp, t2, n1, n2, egt_degR,
-                                                              n1d, n2d, n1c_dem)
+                                                              n1d, n2d, n1c_dem, alt_ft)
         d1 = self.tau_n1_s * n1dot / n1d
         d2 = self.tau_n2_s * n2dot / n2d
         rth = math.sqrt(t2 / T_SL_DEGR)
