@@ -84,6 +84,7 @@ class StartFuel:
     ru_start: tuple[float, ...] = nums(min_len=2, lo=0.0, hi=1000.0)
     wf_min_pph: float = num(0.0, 1e5)
     governor_gain: float = num(0.0, 1000.0)
+    pump_delivers_pct: float = num(0.0, 50.0)
 
 
 @dataclass(frozen=True, slots=True)
@@ -376,14 +377,17 @@ class FullRangeEngine:
         n1e, n2e = max(n1, floor), max(n2, floor)
         args = (n1e, n2e, wf / S_PER_H, lit, tm, inp, offtake, st_pw)
         x, r, ok = self.low.solve(s.x, *args)
-        for guess in () if r is not None else self._fresh_guesses(s, inp, n1, n2):
+        for guess in () if r is not None else self._fresh_guesses(s, inp, n1e, n2e):
             x, r, ok = self.low.solve(guess, *args)     # the last flows are off this model's
             if r is not None:                            # range (a cut at high power)
                 break
-        if not ok and inp.faults is not NO_FAULTS:
-            # a fault moves the spools apart faster than the last solution can follow (a
-            # seizing core under a windmilling fan): start again from similarity
-            for guess in self._fresh_guesses(s, inp, n1, n2):
+        if not ok and self.low.x_start() is None:
+            # the last flows are no start for this balance: at rest (no flow, where its
+            # Jacobian is singular: without this an engine at rest in an airstream never turns)
+            # or where a fault moves the spools apart faster than they can follow (a seizing
+            # core under a windmilling fan). Start again from similarity. (The gas path only:
+            # the TF tables have no flows to guess.)
+            for guess in self._fresh_guesses(s, inp, n1e, n2e):
                 xg, rg, okg = self.low.solve(guess, *args)
                 if okg:
                     x, r, ok = xg, rg, okg
@@ -462,10 +466,12 @@ class FullRangeEngine:
         """The fuel delivered below idle: the EEC's start fuel, Wf/P3 against corrected N2
         (times the faults' start_fuel_scale; unlit, never less than the nominal light-off fuel),
         limited by the idle governor (idle N2 n_idle), then metered with the faults' fuel_scale
-        and capped at their fuel_max_pph and, with faults, at what the engine-driven pump gives
-        at this N2 (a seized core starves its burner); nothing when no fuel reaches the
-        engine."""
+        and capped at their fuel_max_pph and at what the engine-driven pump delivers at this N2
+        (pump_pph): nothing at rest, nothing when no fuel reaches the engine."""
         if not inp.fuel_on:
+            return 0.0
+        pump = self.pump_pph(n2)
+        if pump <= 0.0:
             return 0.0
         f = self.data.start_fuel
         fl = inp.flight
@@ -485,11 +491,21 @@ class FullRangeEngine:
             wf = gov
         if wf < f.wf_min_pph:
             wf = f.wf_min_pph
-        if fa is NO_FAULTS:
-            return wf
-        wf *= fa.fuel_scale
-        cap = min(fa.fuel_max_pph, self._wf_pump_pph * n2 / self.n2_design_rpm)
-        return wf if wf < cap else max(cap, 0.0)
+        if fa is not NO_FAULTS:
+            wf *= fa.fuel_scale
+            if fa.fuel_max_pph < pump:
+                pump = max(fa.fuel_max_pph, 0.0)
+        return wf if wf < pump else pump
+
+    def pump_pph(self, n2_rpm: float) -> float:
+        """What the HP-gearbox-driven fuel pump delivers to the nozzles at N2 (pph): a
+        positive-displacement pump, its flow in proportion to its speed less what its internal
+        leakage and the nozzles' opening pressure take, which is all of it below
+        pump_delivers_pct of design N2; the control's maximum fuel flow at design N2."""
+        n0 = self.data.start_fuel.pump_delivers_pct / 100.0 * self.n2_design_rpm
+        if n2_rpm <= n0:
+            return 0.0
+        return self._wf_pump_pph * (n2_rpm - n0) / (self.n2_design_rpm - n0)
 
 
 # ------------------------------------------------------------------------------------ adapters
