@@ -48,10 +48,12 @@ def t95(rows, f0, f1):
 
 
 def settled(rows, final):
-    """The largest N1 departure (% of final) from 5 s after N1 first comes within 0.5 %."""
+    """The largest N1 departure (points of % N1, as the gauge reads) from 5 s after N1 first
+    comes within 0.5 of its final value. (At a ground idle of N1 25 %, 0.5 % of the value would
+    be 0.13 points: less than the drift of the metal's heat soak after a chop from take-off.)"""
     n1f = final.n1_pct
-    first = next(t for t, o in rows if abs(o.n1_pct - n1f) <= 0.005 * n1f)
-    after = [abs(o.n1_pct / n1f - 1.0) * 100.0 for t, o in rows if t >= first + 5.0]
+    first = next(t for t, o in rows if abs(o.n1_pct - n1f) <= 0.5)
+    after = [abs(o.n1_pct - n1f) for t, o in rows if t >= first + 5.0]
     assert after, "N1 settles too late to be judged"
     return max(after)
 
@@ -123,12 +125,12 @@ def test_the_egt_limiter_holds_the_red_line(fan):
 # ---------------------------------------------------------------------------- idles
 def test_ground_flight_and_approach_idles(fan):
     c = fan.p.control
-    assert c.idle_n2_pct(at(fan, 0.0, 0.0, 0.0)) == pytest.approx(58.0)
+    assert c.idle_n2_pct(at(fan, 0.0, 0.0, 0.0)) == pytest.approx(63.0)
     for alt, mach in [(1500.0, 0.25)] + CONDITIONS[1:]:
         air = at(fan, alt, mach, 0.0, on_ground=False)
         app = at(fan, alt, mach, 0.0, on_ground=False, approach=True)
         fi, ai = c.idle_n2_pct(air), c.idle_n2_pct(app)
-        assert fi >= 61.6 and fi <= ai <= max(fi, 73.0)
+        assert fi >= 63.0 and fi <= ai <= max(fi, 73.0)
         _, o = fan.initial_state(air)
         assert o.n2_pct == pytest.approx(fi, abs=0.01)
         # an idle descent's modest thrust: 0 to about +4 kN (ratings.md section 2)
@@ -152,7 +154,7 @@ STEPS = [(alt, mach, a, b) for alt, mach in CONDITIONS
 @pytest.mark.parametrize("alt,mach,a,b", STEPS)
 def test_lever_steps_are_clean(fan, alt, mach, a, b):
     """N2 beyond its new steady value by at most 2 points, EGT above it by at most 40 C, N1
-    within +-0.5 % of its final value from 5 s after it first gets there."""
+    within 0.5 points of its final value from 5 s after it first gets there."""
     inp0 = at(fan, alt, mach, a)
     rows, final = run(fan, inp0, b, 20.0)
     n2 = [o.n2_pct for _, o in rows]

@@ -24,9 +24,11 @@ def fan():
 
 def at(model, alt, mach, thr, disa=0.0, bleed=0.0, offtake=0.0):
     fc = flight_condition(alt, mach, disa, model.p.inlet_recovery)
+    # weight on wheels only when static (the EEC selects flight idle in the air: ground idle at
+    # M0.9, N2 63 %, is no condition an airplane meets)
     inp, msgs = model.clamp_inputs(engine_inputs(thr, fc.p2_psia, fc.t2_degR, fc.pamb_psia,
                                                  fc.v0_ft_s, fc.mach, bleed_frac=bleed,
-                                                 offtake_hp=offtake))
+                                                 offtake_hp=offtake, on_ground=mach == 0.0))
     assert not msgs
     return inp
 

@@ -89,6 +89,7 @@ class TurbofanControl:
     tau_n1_s: float = num(0, 10)
     k_n2_per_s: float = num(0, 1000)
     tau_n2_s: float = num(0, 10)
+    tau_idle_s: float = num(0, 10)
     k_egt_per_s: float = num(0, 1000)
     k_trim_per_s: float = num(0, 100)
     tau_trim_s: float = num(0, 10)
@@ -251,7 +252,10 @@ class TurbofanControl:
         gov = self.k_n2_per_s * (e_gov - d2)
         lim = min(self.k_n1_per_s * (e_n1max - d1), self.k_n2_per_s * (e_n2max - d2),
                   self.k_egt_per_s * e_egt)
-        idle = self.k_n2_per_s * (e_n2min - d2)
+        # the idle governor has its own lead: a deceleration's N2 rate arrives at idle with a
+        # weak core whose EGT follows its fuel steeply, and it must take the fuel up before N2
+        # crosses idle, not after (the chop's undershoot and EGT rebound)
+        idle = self.k_n2_per_s * (e_n2min - self.tau_idle_s * n2dot / n2d)
         r = gov if gov < lim else lim
         governing = gov <= lim and gov >= idle
         if idle > r:

@@ -42,6 +42,17 @@ BTU_S_PER_LBF_FT_RPM = 2.0 * math.pi / 60.0 / J_FT_LBF_PER_BTU   # torque x spee
 MIN_SPEED_RPM = 1.0         # a spool dragged to a stop is held here (the wrapper hands it down)
 
 
+def _loss(dp_design: float, q_design: float, w: float, t: float, p_in: float) -> float:
+    """A duct's pressure loss dP/P at corrected flow W sqrt(T) / P: its design value times the
+    flow ratio squared, at most MAX_DUCT_LOSS (a trial point far off design)."""
+    r = w * math.sqrt(t) / (p_in * q_design)
+    f = dp_design * r * r
+    return f if f < MAX_DUCT_LOSS else MAX_DUCT_LOSS
+
+
+MAX_DUCT_LOSS = 0.3
+
+
 def _inverse(jac: np.ndarray) -> np.ndarray:
     """Inverse of the balance Jacobian; its pseudo-inverse where a map is read on a clamped (flat)
     stretch and one independent has lost its influence."""
@@ -113,6 +124,49 @@ class TurbofanParams:
     independent_floors: tuple[float, float]  # smallest bypass ratio, turbine pressure ratio
     input_ranges: tuple[float, float, float, float, float, float]   # P2, T2, Pamb min/max
     design_summary: tuple[tuple[str, float], ...] = ()
+    low_speed_maps: LowSpeedMaps | None = None   # None: the maps as scaled at every speed
+    # design corrected flows W sqrt(T) / P at the inlets of the fan hub duct, booster duct,
+    # burner, HPT-LPT duct, core exhaust and bypass duct: each loss dP/P is its design value
+    # times (corrected flow / design)^2 (a duct's loss goes as its dynamic head); () keeps the
+    # design fractions at every flow
+    duct_q_design: tuple[float, ...] = ()
+
+
+class SpeedCorrection(NamedTuple):
+    """Multipliers on one component's rescaled map (flow capacity, efficiency) against its
+    spool's corrected speed (% of design, at the engine-face temperature): a smooth step (cubic,
+    level at each knot, so the balance's Jacobian has no jump) between the knots, the first
+    knot's values below it, 1 at and above the last knot (the design region, where the maps are
+    as scaled)."""
+    speed_pct: tuple[float, ...]
+    flow: tuple[float, ...]
+    eff: tuple[float, ...]
+
+    def at(self, n_pct: float) -> tuple[float, float]:
+        xs = self.speed_pct
+        if n_pct >= xs[-1]:
+            return 1.0, 1.0
+        if n_pct <= xs[0]:
+            return self.flow[0], self.eff[0]
+        i = 0
+        while xs[i + 1] < n_pct:
+            i += 1
+        f = (n_pct - xs[i]) / (xs[i + 1] - xs[i])
+        f = f * f * (3.0 - 2.0 * f)
+        return (self.flow[i] + f * (self.flow[i + 1] - self.flow[i]),
+                self.eff[i] + f * (self.eff[i + 1] - self.eff[i]))
+
+
+NO_CORRECTION = SpeedCorrection((0.0,), (1.0,), (1.0,))
+
+
+class LowSpeedMaps(NamedTuple):
+    """Each component's low-speed map correction (engine.toml [low_speed_maps])."""
+    fan: SpeedCorrection = NO_CORRECTION
+    booster: SpeedCorrection = NO_CORRECTION
+    hpc: SpeedCorrection = NO_CORRECTION
+    hpt: SpeedCorrection = NO_CORRECTION
+    lpt: SpeedCorrection = NO_CORRECTION
 
 
 class TurbofanState(NamedTuple):
@@ -298,6 +352,20 @@ class TurbofanEngine:
         th2 = t2 / T_SL_DEGR
         rni = p2 * (t2 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t2 * t2)
         n1_rel = 100.0 * n1 / p.n1_design_rpm
+        lsm = p.low_speed_maps
+        if lsm is not None:              # the maps' low-speed corrections (engine.toml)
+            sq = math.sqrt(th2)
+            n1c, n2c = n1_rel / sq, 100.0 * n2 / p.n2_design_rpm / sq
+            w, e = lsm.fan.at(n1c)
+            fan_w, fan_e = fan_w * w, fan_e * e
+            w, e = lsm.booster.at(n1c)
+            bst_w, bst_e = bst_w * w, bst_e * e
+            w, e = lsm.hpc.at(n2c)
+            hpc_w, hpc_e = hpc_w * w, hpc_e * e
+            w, e = lsm.hpt.at(n2c)
+            hpt_w, hpt_e = hpt_w * w, hpt_e * e
+            w, e = lsm.lpt.at(n1c)
+            lpt_w, lpt_e = lpt_w * w, lpt_e * e
         pr_f, wc_f, eff_f = p.fan.evaluate(gh_f, n1_rel / math.sqrt(th2), 0.0, rni)
         wc_f *= fan_w
         eff_f *= fan_e
@@ -309,7 +377,10 @@ class TurbofanEngine:
         pr_21 = 1.0 + (pr_f - 1.0) * p.fan_core_pr_ratio
         t21, h21, dh_hub = compress(gas, t2, h2, pr_21, eff_f)
         p13 = p2 * pr_f
-        p24 = p2 * pr_21 * (1.0 - p.fan_hub_duct_dp)
+        qd = p.duct_q_design
+        p21 = p2 * pr_21
+        p24 = p21 * (1.0 - (p.fan_hub_duct_dp if not qd else
+                            _loss(p.fan_hub_duct_dp, qd[0], w21, t21, p21)))
         pw_fan = w13 * dh_fan + w21 * dh_hub
         # booster
         nb = n1_rel * math.sqrt(p.t21_design_degR / t21)
@@ -320,7 +391,9 @@ class TurbofanEngine:
         e_boost = (wc_b * (p24 / P_SL_PSIA) / math.sqrt(t21 / T_SL_DEGR) - w21) / p.w21_design
         t25, h25, dh_b = compress(gas, t21, h21, pr_b, eff_b)
         pw_boost = w21 * dh_b
-        p26 = p24 * pr_b * (1.0 - p.booster_duct_dp)
+        p25 = p24 * pr_b
+        p26 = p25 * (1.0 - (p.booster_duct_dp if not qd else
+                            _loss(p.booster_duct_dp, qd[1], w21, t25, p25)))
         # HPC (stators on their nominal schedule)
         n2_rel = 100.0 * n2 / p.n2_design_rpm
         nc = n2_rel * math.sqrt(p.t25_design_degR / t25)
@@ -348,7 +421,7 @@ class TurbofanEngine:
         qpc = 0.0 if steady else p.soak_h_gain * w31 * (t_mean - tm)
         h4 = h4a - qpc / w4
         t4 = t4a if steady else gas.t_products(h4, far4, gas.t_from_hj_turbine_inlet)
-        p4 = p3 * (1.0 - p.burner_dp)
+        p4 = p3 * (1.0 - (p.burner_dp if not qd else _loss(p.burner_dp, qd[2], w31, t3, p3)))
         # HPT
         w41 = w4 + wc1
         h41 = (w4 * h4 + wc1 * h3) / w41
@@ -367,7 +440,8 @@ class TurbofanEngine:
         far45 = wf / (w45 - wf)
         t45 = gas.t_products(h45, far45, gas.t_from_hj_turbine_exit)
         p45 = p4 / pr_h
-        p48 = p45 * (1.0 - p.hpt_lpt_duct_dp)
+        p48 = p45 * (1.0 - (p.hpt_lpt_duct_dp if not qd else
+                            _loss(p.hpt_lpt_duct_dp, qd[3], w45, t45, p45)))
         ff_l, eff_l, hl_l_new, idx_l, om = p.lpt.evaluate(pr_l, n1, t45, hl_l, idx_l, steady)
         ff_l *= lpt_w
         eff_l *= lpt_e
@@ -379,11 +453,13 @@ class TurbofanEngine:
         t5 = gas.t_products(h5, far45, gas.t_from_hj_turbine_exit)
         p5 = p48 / pr_l
         # nozzles
-        p7 = p5 * (1.0 - p.core_exhaust_dp)
+        p7 = p5 * (1.0 - (p.core_exhaust_dp if not qd else
+                          _loss(p.core_exhaust_dp, qd[4], w45, t5, p5)))
         g7 = gas.gamma_of_h(h5)
         w7 = p.core_area_in2 * core_a * convergent_flow(p7, t5, 1.0, pamb, g7)
         e_core = (w7 - w45) / p.w45_design
-        p17 = p13 * (1.0 - p.bypass_duct_dp)
+        p17 = p13 * (1.0 - (p.bypass_duct_dp if not qd else
+                            _loss(p.bypass_duct_dp, qd[5], w13, t13, p13)))
         g17 = gas.gamma_of_h(h13)
         w17 = p.bypass_area_in2 * byp_a * convergent_flow(p17, t13, 1.0, pamb,
                                                                            g17)

@@ -24,7 +24,7 @@ from .maps import ScaledCompressor, ScaledTurbine
 from .nozzle import convergent_flow, convergent_gross_thrust
 from .thermo import compress, expand_ideal
 from .turbine import TurbineMap
-from .turbofan import TurbofanEngine, TurbofanParams
+from .turbofan import LowSpeedMaps, SpeedCorrection, TurbofanEngine, TurbofanParams
 
 
 @dataclass(frozen=True, slots=True)
@@ -222,6 +222,7 @@ def load_turbofan(folder: Path, top: Section) -> TurbofanEngine:
     bal = load(Balance, top.section("balance"))
     md = load(MapDesign, top.section("map_design"))
     rng = load(InputRangesTF, top.section("inputs"))
+    lsm = _low_speed_maps(top.section("low_speed_maps")) if top.has("low_speed_maps") else None
     if bal.passes != int(bal.passes):
         raise ConfigError(f"{folder / 'engine.toml'}: key 'balance.passes': must be a whole number "
                           f"of passes (1, 2 or 3), got {bal.passes}")
@@ -291,8 +292,35 @@ def load_turbofan(folder: Path, top: Section) -> TurbofanEngine:
         independent_floors=(bal.min_bpr, bal.min_turbine_pr), lever_default=rng.lever_default,
         input_ranges=(
             rng.p2_min_psia, rng.p2_max_psia, rng.t2_min_degR, rng.t2_max_degR, rng.pamb_min_psia,
-            rng.pamb_max_psia), design_summary=summary)
+            rng.pamb_max_psia), design_summary=summary, low_speed_maps=lsm,
+        duct_q_design=tuple(w * th(t) / p for w, t, p in (
+            (c["w21"], c["t21"], c["p2"] * c["pr21"]), (c["w21"], c["t25"], c["p24"] * d.booster_pr),
+            (c["w31"], c["t3"], c["p3"]), (c["w45"], c["t45"], c["p45"]),
+            (c["w45"], c["t5"], c["p5"]), (c["w13"], c["t13"], c["p13"]))))
     return TurbofanEngine(params)
+
+
+def _low_speed_maps(sec: Section) -> LowSpeedMaps:
+    """[low_speed_maps]: per component (fan, booster, hpc, hpt, lpt; each optional) the knots
+    speed_pct (its spool's corrected speed, ascending) and the flow and eff multipliers there,
+    which reach 1 at the last knot."""
+    given = {}
+    for name in LowSpeedMaps._fields:
+        if not sec.has(name):
+            continue
+        c = sec.section(name)
+        xs = c.take_floats("speed_pct", min_len=2, lo=0.0, hi=150.0)
+        fl = c.take_floats("flow", n=len(xs), lo=0.05, hi=5.0)
+        ef = c.take_floats("eff", n=len(xs), lo=0.05, hi=2.0)
+        c.finish()
+        if any(b <= a for a, b in zip(xs, xs[1:])):
+            raise sec.fail(f"{name}.speed_pct", "must be strictly ascending")
+        if fl[-1] != 1.0 or ef[-1] != 1.0:
+            raise sec.fail(name, "flow and eff must be 1 at the last knot (the maps as scaled "
+                           "above it, where the design point is)")
+        given[name] = SpeedCorrection(tuple(xs), tuple(fl), tuple(ef))
+    sec.finish()
+    return LowSpeedMaps(**given)
 
 
 def _net(c: dict) -> float:
