@@ -171,8 +171,9 @@ def test_lever_steps_are_clean(fan, alt, mach, a, b):
 
 
 def test_a_slam_from_ground_idle_at_sea_level_is_near_33_73(fan):
-    """33.73 is from flight idle (tests/test_turbofan.py: within 5 s); from ground idle, 3.6
-    points of N2 lower, it takes a little longer."""
+    """33.73 is from flight idle (tests/test_turbofan.py: within 5 s); at sea level static
+    ground idle is the same N2, 63 %, with weight on wheels (no boost from the air's flight
+    idle table): within 5.5 s."""
     inp = at(fan, 0.0, 0.0, 0.0)
     rows, final = run(fan, inp, TAKEOFF, 8.0)
     assert t95(rows, fan.initial_state(inp)[1].thrust_lbf, final.thrust_lbf) <= 5.5

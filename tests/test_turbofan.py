@@ -133,7 +133,7 @@ def test_steady_state_anywhere(fan):
 
 def slam(model, dt, t_end=24.0, check_converged=False):
     """14 CFR 33.73(b): from the minimum flight idle lever position, static, sea level (flight
-    idle: N2 61.6 %, the CF6's minimum idle in the air; on the ground it idles lower)."""
+    idle: N2 63 % at sea level, never below ground idle; the CF6's minimum idle is 61.6 %)."""
     inp0 = with_command(at(model, 0.0, 0.0, 0.0), on_ground=False)
     s, _ = model.initial_state(inp0)
     rows, worst = [], 0.0

@@ -51,6 +51,10 @@ def _loss(dp_design: float, q_design: float, w: float, t: float, p_in: float) ->
 
 
 MAX_DUCT_LOSS = 0.3
+# a steady state of the running engine lies at or above its idle (the EEC's idle governor); below
+# this fraction of the idle N2 a root of the balance is off its domain (the low-speed model's,
+# which the full-range wrapper hands down to at 0.9 of idle)
+STEADY_N2_MIN_FRAC_OF_IDLE = 0.8
 
 
 def _inverse(jac: np.ndarray) -> np.ndarray:
@@ -722,11 +726,26 @@ class TurbofanEngine:
                                 p.hl_hpt_design, p.hl_lpt_design]
         if inp == d_inp:
             return self._state_at(z, inp, "n1")
-        loop = "n1"
         fl, ld = inp.flight, inp.loads
         a_vec = (1.0, d_inp.flight.p2_psia, T_SL_DEGR, P_SL_PSIA, 0.0, 0.0, 0.0)
         b_vec = (inp.command.lever, fl.p2_psia, fl.t2_degR, fl.pamb_psia, fl.v0_ft_s,
                  ld.bleed_frac, ld.offtake_hp)
+        try:
+            z, loop = self._continued(z, "n1", a_vec, b_vec, inp, tol)
+        except RuntimeError:
+            # the straight path crosses a point where no steady state converges (near idle at
+            # high Mach, where the governing loop changes): the flight condition first at the
+            # design lever, then the lever
+            mid_vec = (a_vec[0],) + b_vec[1:]
+            z, loop = self._continued(z, "n1", a_vec, mid_vec, inp, 1e-8)
+            z, loop = self._continued(z, loop, mid_vec, b_vec, inp, tol)
+        return self._state_at(z, inp, loop)
+
+    def _continued(self, z, loop, a_vec, b_vec, inp, tol):
+        """Steady states along the straight path from the inputs a_vec to b_vec (lever, P2, T2,
+        Pamb, V0, bleed, offtake; health from new to inp's), each the next one's starting point:
+        (z, loop) at b_vec."""
+        fl = inp.flight
         health = inp.health
         f, df = 0.0, 1.0 / 12.0
         while f < 1.0 - 1e-12:
@@ -746,7 +765,7 @@ class TurbofanEngine:
                 continue
             f = f_new
             df = min(1.0 / 12.0, df * 1.5)
-        return self._state_at(z, inp, loop)
+        return z, loop
 
     def _steady_point(self, z0, inp, loop0, tol):
         """Steady state near z0 with the governing loop that the control's selection admits."""
@@ -761,6 +780,12 @@ class TurbofanEngine:
                 last_err = exc
                 continue
             _, ev = self._steady_residuals(z, inp, loop)
+            if ev.out.n2_rpm < STEADY_N2_MIN_FRAC_OF_IDLE * c.idle_n2_pct(inp) / 100.0 \
+                    * p.n2_design_rpm:
+                # far below idle: a spurious root of the maps (fuel at its acceleration limit
+                # with the core stalled, bypass ratio near 80): the low-speed model's domain
+                last_err = RuntimeError(f"a root at N2 {ev.out.n2_pct:.1f} %, below idle")
+                continue
             if c.steady_admissible(loop, inp, ev.out, p.n1_design_rpm, p.n2_design_rpm):
                 return list(z), loop
         raise RuntimeError(f"{p.name}: no steady state found at {inp.describe()}"

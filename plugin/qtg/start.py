@@ -9,8 +9,9 @@ template (plausibility.md): light-off time +-10 % or +-1 s, fuel flow +-10 %, N2
 - stable idle 30-60 s after the starter (plausibility.md, ground start);
 - start EGT peak about 600 C (B747-8 report, plausibility.md), below the 750 C start limit
   (ratings.md 1.1);
-- minimum idle N2 61.6 % (CF6 / 747, ratings.md section 2); ground idle fuel flow below the ICAO
-  7 % idle point, 1,627 pph (ratings.md section 2, an upper bound).
+- ground idle N2 62-65 % (a CF6-80C2's, issue 17; ratings.md section 2: CF6-80C2D1F about 65 %,
+  above the CF6 / 747 minimum idle of 61.6 %); ground idle fuel flow below the ICAO 7 % idle
+  point, 1,627 pph (ratings.md section 2, an upper bound).
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ FF_BEFORE_LIGHT_UP_PPH, FF_TOL = 500.0, 0.10
 IDLE_AFTER_S = (30.0, 60.0)
 PEAK_EGT_C, EGT_TOL_C = 600.0, 30.0
 START_LIMIT_C = 750.0
-IDLE_N2_PCT, IDLE_N2_TOL = 61.6, 0.02
+IDLE_N2_BAND_PCT = (62.0, 65.0)
 ICAO_IDLE_PPH = 1627.0
 
 
@@ -93,7 +94,7 @@ def _judge(f: dict) -> dict:
         "stable_idle_after_starter_s": None if t_idle is None else lo <= t_idle <= hi,
         "peak_egt_C": near(f["peak_egt_C"], PEAK_EGT_C, 0.0, EGT_TOL_C)
         and f["peak_egt_C"] < START_LIMIT_C,
-        "idle_n2_pct": near(f["idle_n2_pct"], IDLE_N2_PCT, IDLE_N2_TOL),
+        "idle_n2_pct": IDLE_N2_BAND_PCT[0] <= f["idle_n2_pct"] <= IDLE_N2_BAND_PCT[1],
         "idle_fuel_flow_pph": f["idle_fuel_flow_pph"] < ICAO_IDLE_PPH,
     }
     return {k: None if x is None else bool(x) for k, x in v.items()}
@@ -102,7 +103,7 @@ def _judge(f: dict) -> dict:
 REFERENCE = {"light_up_after_fuel_s": LIGHT_UP_S,
              "fuel_flow_before_light_up_pph": FF_BEFORE_LIGHT_UP_PPH,
              "stable_idle_after_starter_s": list(IDLE_AFTER_S), "peak_egt_C": PEAK_EGT_C,
-             "idle_n2_pct": IDLE_N2_PCT, "idle_fuel_flow_pph": [0.0, ICAO_IDLE_PPH]}
+             "idle_n2_pct": list(IDLE_N2_BAND_PCT), "idle_fuel_flow_pph": [0.0, ICAO_IDLE_PPH]}
 
 
 def run(ctx) -> list[Result]:
@@ -119,7 +120,7 @@ def run(ctx) -> list[Result]:
             f"(the main job's procedure), throttle idle",
             measured, REFERENCE,
             "light-up +-10 % or +-1 s; fuel flow +-10 %; EGT +-30 C and below the 750 C start "
-            "limit; stable idle within 30-60 s; idle N2 +-2 %; idle fuel flow below the ICAO "
+            "limit; stable idle within 30-60 s; idle N2 62-65 %; idle fuel flow below the ICAO "
             "7 % idle point (Part 60 helicopter tables as the template)",
             "systems.md section 3 (PW4000 / 747-400 start profile); plausibility.md (ground "
             "start, Part 60 helicopter template); ratings.md 1.1 and 2 (start EGT limit, minimum "
@@ -133,8 +134,7 @@ def _plots(rows, f: dict) -> list[Plot]:
     speeds = Plot("Ground start: spool speeds", "time s", "speed %",
                   [Series("N2", t, [o.n2_pct for _, o in rows]),
                    Series("N1", t, [o.n1_pct for _, o in rows])],
-                  [Band("minimum idle N2 61.6 % +-2 %", IDLE_N2_PCT * (1 - IDLE_N2_TOL),
-                        IDLE_N2_PCT * (1 + IDLE_N2_TOL))])
+                  [Band("CF6-80C2 ground idle N2 62-65 %", *IDLE_N2_BAND_PCT)])
     egt = Plot("Ground start: EGT", "time s", "EGT C",
                [Series("EGT", t, [degC(o.egt_degR) for _, o in rows])],
                [Band("start peak about 600 C +-30 C", PEAK_EGT_C - EGT_TOL_C,
