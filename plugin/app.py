@@ -169,6 +169,11 @@ class Flight:
         except ValueError as exc:
             raise ConfigError(str(exc)) from None
         bridge = Bridge.load(script, data_root(), list(inst.feed_tanks), info, warn=opts.warn)
+        loading = inst.initial_loading.get(info.initialize or "")
+        if loading is not None:        # before the script's events at t = 0: they may change it
+            bridge.set_initial_loading(
+                f"aircraft/{info.aircraft}/installation.toml [initial_condition.{info.initialize}]",
+                loading.gear_down, loading.tank_contents_lbs, loading.pointmass_weight_lbs)
         if inst.reference_height_on_gear_ft is not None:
             bridge.radio_ground_agl_ft = inst.reference_height_on_gear_ft \
                 + inst.radio_altitude_ground_ft

@@ -120,9 +120,10 @@ DUCT = ("pneumatic/duct-pressure-psig", "out", "psig", "0..100", "start-air duct
 APPROACH = (("fcs/flap-pos-deg", "in", "deg", "0..90",
              "trailing-edge flap position: at or beyond installation.toml [approach_idle] flaps_deg "
              "in the air, the EECs' approach idle"),
-            ("gear/gear-pos-norm", "in", "-", "0..1",
+            ("gear/gear-pos-norm", "in/out", "-", "0..1",
              "landing gear position: down (1) in the air selects approach idle where "
-             "[approach_idle] gear_down = 1"))
+             "[approach_idle] gear_down = 1; set at the start with the lever where "
+             "[initial_condition.NAME] gear_down says"))
 GROUND = ("gear/wow", "in", "-", "0/1",
           "JSBSim's weight on wheels (any gear unit), or a radio altitude (position/h-agl-ft less "
           "installation.toml [ground]) below 10 ft: on the ground (reverser interlock)")
@@ -172,7 +173,17 @@ FLIGHT_INPUTS = (
     ("velocities/vt-fps", "in", "ft/s", "-", "true airspeed (ram drag)"),
 )
 TANK = ("propulsion/tank[{j}]/contents-lbs", "in/out", "lbm", "0..capacity",
-        "feed-tank contents: each frame's burn is drawn from it")
+        "feed-tank contents: each frame's burn is drawn from it; every tank set at the start where "
+        "installation.toml [initial_condition.NAME] tank_contents_lbs says")
+# what an initial condition needs that JSBSim's initialize files cannot carry (installation.toml
+# [initial_condition.NAME]), written once after JSBSim has run the initial condition
+INITIAL_LOADING = (
+    ("gear/gear-cmd-norm", "out", "-", "0/1",
+     "landing gear lever, set at the start where [initial_condition.NAME] gear_down says"),
+    ("inertia/pointmass-weight-lbs[{k}]", "out", "lbs", "0..",
+     "the aircraft's point masses (B747P: fuel beyond the tanks' capacity), set at the start where "
+     "[initial_condition.NAME] pointmass_weight_lbs says"),
+)
 SIMULATION = (
     ("simulation/plugin-trim", "in", "-", "0/1",
      "1 before or at the first frame: the plug-in trims for level flight at the initial condition"),
@@ -249,6 +260,7 @@ class ScriptInfo:
     aircraft: str
     properties: tuple[str, ...]      # every property name the script sets or tests
     end_s: float | None
+    initialize: str | None = None    # the initial condition's name (<use initialize=...>)
 
 
 def read_script(script: Path) -> ScriptInfo:
@@ -269,7 +281,7 @@ def read_script(script: Path) -> ScriptInfo:
         end = float(run.get("end")) if run is not None and run.get("end") else None
     except ValueError:
         end = None
-    return ScriptInfo(use.get("aircraft"), tuple(names), end)
+    return ScriptInfo(use.get("aircraft"), tuple(names), end, use.get("initialize"))
 
 
 @contextmanager
@@ -649,6 +661,39 @@ class Bridge:
 
     def set_throttle(self, i: int, throttle: float) -> None:
         self.engines[i].throttle.set_double_value(throttle)
+
+    def set_initial_loading(self, where: str, gear_down: bool | None,
+                            tank_contents_lbs: tuple[float, ...] | None,
+                            pointmass_weight_lbs: tuple[float, ...] | None) -> None:
+        """What an initial condition needs that its JSBSim file cannot carry: the gear (lever and
+        position), every tank's contents, the point masses' weights (None: as the aircraft file
+        has them); then JSBSim's initial condition is run again with them. `where` names the
+        source in a refusal (ScriptError)."""
+        pm = self._pm
+        if gear_down is not None:
+            v = 1.0 if gear_down else 0.0
+            pm.get_node(INITIAL_LOADING[0][0], True).set_double_value(v)
+            pm.get_node(APPROACH[1][0], True).set_double_value(v)
+        if tank_contents_lbs is not None:
+            if len(tank_contents_lbs) != len(self.tanks):
+                raise ScriptError(f"{where}: tank_contents_lbs has {len(tank_contents_lbs)} "
+                                  f"values, the aircraft {len(self.tanks)} tanks")
+            for j, (n, v) in enumerate(zip(self.tanks, tank_contents_lbs)):
+                n.set_double_value(v)
+                if n.get_double_value() < v - 1e-6:       # JSBSim holds a tank to its capacity
+                    raise ScriptError(f"{where}: tank {j} holds at most "
+                                      f"{n.get_double_value():.1f} lb, not {v:g}")
+        if pointmass_weight_lbs is not None:
+            name = INITIAL_LOADING[1][0]
+            have = 0
+            while pm.hasNode(name.format(k=have)):
+                have += 1
+            if len(pointmass_weight_lbs) > have:
+                raise ScriptError(f"{where}: pointmass_weight_lbs has {len(pointmass_weight_lbs)} "
+                                  f"values, the aircraft {have} point masses")
+            for k, v in enumerate(pointmass_weight_lbs):
+                pm.get_node(name.format(k=k), False).set_double_value(v)
+        self.fdm.run_ic()
 
 
 def stock_b747(throttle_norm: float = 1.0):

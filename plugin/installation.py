@@ -1,14 +1,26 @@
 """aircraft/<AC>/installation.toml: which engine type sits at which position, the JSBSim tank each
-engine burns from, and the propulsion's model choice (a fixed model, or by frame budget)."""
+engine burns from, the propulsion's model choice (a fixed model, or by frame budget), and what an
+initial condition needs that JSBSim's initialize files cannot carry (weight, gear)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .config import ConfigError, Section, open_section
 from .paths import aircraft_dir
 
 MODEL_CHOICES = ("aerothermo", "tf", "auto")
+
+
+@dataclass(frozen=True)
+class InitialLoading:
+    """[initial_condition.NAME]: set by fly when a runscript's <use initialize="NAME"/> names it
+    (JSBSim's initialize files give position, attitude and speed only), after JSBSim has run the
+    initial condition and before the script's events at t = 0, the trim and the first frame.
+    None: as the aircraft file leaves it."""
+    gear_down: bool | None = None                      # gear_down: 0 up, 1 down
+    tank_contents_lbs: tuple[float, ...] | None = None  # one per JSBSim tank, in its order
+    pointmass_weight_lbs: tuple[float, ...] | None = None   # the aircraft's point masses, in order
 
 
 @dataclass(frozen=True)
@@ -28,6 +40,8 @@ class Installation:
     approach_flaps_deg: float | None = None
     approach_gear_down: bool = False
     approach_hold_s: float = 0.0
+    # [initial_condition.NAME]: by initial-condition name
+    initial_loading: dict[str, InitialLoading] = field(default_factory=dict)
 
 
 def load_installation(aircraft: str) -> Installation:
@@ -68,6 +82,19 @@ def load_installation(aircraft: str) -> Installation:
         gear = ap.take_float("gear_down", 0.0, 1.0) >= 0.5
         hold = ap.take_float("hold_after_touchdown_s", 0.0, 60.0)
         ap.finish()
+    loading = {}
+    if top.has("initial_condition"):
+        ics = top.section("initial_condition")
+        for name in list(ics.data):
+            sec = ics.section(name)
+            loading[name] = InitialLoading(
+                sec.take_float("gear_down", 0.0, 1.0) >= 0.5 if sec.has("gear_down") else None,
+                sec.take_floats("tank_contents_lbs", lo=0.0)
+                if sec.has("tank_contents_lbs") else None,
+                sec.take_floats("pointmass_weight_lbs", lo=0.0)
+                if sec.has("pointmass_weight_lbs") else None)
+            sec.finish()
+        ics.finish()
     top.finish()
     return Installation(aircraft, tuple(types), tuple(tanks), model, budget, ref_h, radalt,
-                        flaps, gear, hold)
+                        flaps, gear, hold, loading)

@@ -14,6 +14,11 @@ import numpy as np
 from .interfaces import Controls
 
 
+# the throttle's steady thrust within this of the trim's (the trim itself holds the body
+# accelerations to 1e-3 ft/s^2: some 5 lbf per engine on a 747)
+THRUST_TOLERANCE_LBF = 0.1
+
+
 class TrimError(RuntimeError):
     pass
 
@@ -54,13 +59,31 @@ def throttle_for_thrust(prop, i: int, amb, thrust_lbf: float) -> float:
         return m.initial_state(prop._inputs(i, m, fc, Controls(thr), True))[1].thrust_lbf
 
     lo, hi = 0.0, 1.0
-    if not thrust(lo) <= thrust_lbf <= thrust(hi):
+    f_lo, f_hi = thrust(lo) - thrust_lbf, thrust(hi) - thrust_lbf
+    if not f_lo <= 0.0 <= f_hi:
         raise TrimError(f"level flight needs {thrust_lbf:.0f} lbf per engine, outside the "
                         "engines' idle-to-maximum range here")
-    for _ in range(24):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if thrust(mid) < thrust_lbf else (lo, mid)
-    return 0.5 * (lo + hi)
+    # Illinois (regula falsi kept bracketing): thrust rises monotonically with the throttle, so
+    # the root stays between lo and hi; a handful of steady states instead of bisection's 24
+    x, side = lo if f_lo == 0.0 else hi, 0
+    for _ in range(40):
+        if f_lo == 0.0 or f_hi == 0.0 or hi - lo < 1e-7:
+            break
+        x = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+        f = thrust(x) - thrust_lbf
+        if abs(f) < THRUST_TOLERANCE_LBF:
+            break
+        if f < 0.0:
+            lo, f_lo = x, f
+            if side < 0:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = x, f
+            if side > 0:
+                f_lo *= 0.5
+            side = 1
+    return x
 
 
 def trim_for_level_flight(bridge, prop, thrust_guess_lbf: float = 15000.0) -> None:

@@ -5,9 +5,13 @@
 The mass, aerodynamics, gear, flight controls and tanks carry over unchanged. The four <engine>
 elements are replaced by four <external_reactions> forces at the engines' thruster locations,
 along each thruster's axis (body x, turned by its orientation), whose magnitudes the plug-in drives
-through external_reactions/engine<i>/magnitude (lbf). The source's prose (file header notes) is
-not copied: the generated file says where its figures came from. Deterministic: running it again
-gives the same file.
+through external_reactions/engine<i>/magnitude (lbf). One point mass is added, of 0 lb, at the
+tanks' location: fuel beyond the B747's tank capacity (its five tanks hold 54,564 lb, a real
+747-400's about 380,000), which an initial condition that needs a heavier aircraft sets
+(aircraft/B747P/installation.toml [initial_condition.*], inertia/pointmass-weight-lbs[0]); at
+0 lb it changes neither the weight, the centre of gravity nor the inertia. The source's prose
+(file header notes) is not copied: the generated file says where its figures came from.
+Deterministic: running it again gives the same file.
 """
 
 from __future__ import annotations
@@ -46,7 +50,9 @@ def derive(src: Path) -> tuple[str, list[tuple[int, tuple[float, float, float], 
         f"Derived from {src.name} of the jsbsim package {jsbsim.__version__} (GPL): metrics, mass "
         "balance, ground reactions, flight controls, aerodynamics and tanks carried over as they "
         "are; the four engine elements replaced by external_reactions forces at their thruster "
-        "locations and axes, driven by the plug-in.")
+        "locations and axes, driven by the plug-in; one point mass of 0 lb added at the tanks' "
+        "location (fuel beyond the tanks' capacity, set by an initial condition that needs it: "
+        "installation.toml).")
     prop = root.find("propulsion")
     engines = []
     for i, eng in enumerate(prop.findall("engine")):
@@ -67,6 +73,14 @@ def derive(src: Path) -> tuple[str, list[tuple[int, tuple[float, float, float], 
         d = ET.SubElement(f, "direction")
         for a, v in zip("xyz", axis):
             ET.SubElement(d, a).text = f" {v:.6g} "
+    # fuel beyond the tanks' capacity: a point mass at the (first) tank's location, 0 lb unless an
+    # initial condition sets it (inertia/pointmass-weight-lbs[0])
+    tank_loc = prop.find("tank").find("location")
+    pm = ET.SubElement(root.find("mass_balance"), "pointmass", name="fuel beyond tank capacity")
+    ET.SubElement(pm, "weight", unit="LBS").text = " 0 "
+    loc = ET.SubElement(pm, "location", unit=tank_loc.get("unit", "IN"))
+    for a in "xyz":
+        ET.SubElement(loc, a).text = tank_loc.findtext(a)
     # the autopilot (aircraft/B747P/Systems/autopilot.xml), evaluated before the FCS
     fcs = root.find("flight_control")
     root.insert(list(root).index(fcs), ET.Element("system", file="autopilot"))

@@ -72,7 +72,7 @@ def test_icd_and_bridge_agree():
     tables = bridge.ENGINE_COMMANDS + bridge.ENGINE_OUTPUTS + (bridge.FORCE,) + bridge.SIMULATION \
         + bridge.AUTOPILOT + bridge.SYSTEM_OUTPUTS + bridge.PNEUMATIC_INPUTS \
         + (bridge.DUCT, bridge.GROUND) + bridge.APPROACH + bridge.FLIGHT_INPUTS + (bridge.TANK,) \
-        + (bridge.MALFUNCTION, bridge.MALFUNCTION_MASK)
+        + (bridge.MALFUNCTION, bridge.MALFUNCTION_MASK) + bridge.INITIAL_LOADING
     assert documented == {t[0]: tuple(t[1:]) for t in tables}
     from plugin.interfaces import outputs
     from plugin.engines import load_engine
@@ -150,9 +150,13 @@ def test_trim_on_the_ground_is_refused():
 
 
 def test_trim_refuses_a_level_flight_the_engines_cannot_hold(tmp_path):
-    """At FL350 / M0.80 the JSBSim B747 airframe needs more thrust than four cf6-class engines
-    give at maximum climb there: the trim says so rather than flying off level."""
+    """cruise-fl350 at 760,000 lb (the script's own point-mass weight over the initial
+    condition's loading): heavier than a 747-400 is flown at FL350 (optimum altitude 32,400 ft,
+    FL350 at the edge of its 1.3 g buffet margin: ../shared/reference/ratings.md 3.2), and, on
+    this airframe, some 15,200 lbf of drag per engine where the cf6-class gives at most 12,800:
+    the trim says so rather than flying off level."""
     sets = "".join(f'<set name="propulsion/engine[{i}]/set-running" value="1"/>' for i in range(4))
+    sets += '<set name="inertia/pointmass-weight-lbs[0]" value="181620"/>'   # 760,000 lb
     script = tmp_path / "s.xml"
     script.write_text('<runscript name="x"><use aircraft="B747P" initialize="cruise-fl350"/>'
                       '<run start="0" end="1.0" dt="0.008333333333333333"><event name="e">'
@@ -160,6 +164,33 @@ def test_trim_refuses_a_level_flight_the_engines_cannot_hold(tmp_path):
                       '</event></run></runscript>')
     proc = cli("fly", "--no-rerun", str(script), "--trim", check=False)
     assert proc.returncode == 2 and "outside the engines' idle-to-maximum range" in proc.stderr
+
+
+def climb_n1_pct(alt_ft: float, mach: float) -> float:
+    """The cf6-class maximum climb N1 at a flight condition (python -m plugin ratings)."""
+    out = cli("ratings", "cf6-class", "--alt-ft", alt_ft, "--mach", mach, "--no-steady").stdout
+    return float(re.search(r"^\s+climb\s+([0-9.]+)", out, re.M).group(1))
+
+
+def test_cruise_fl350_trims_and_holds_level_below_climb_thrust(tmp_path):
+    """cruise-fl350 as any script that uses it gets it (installation.toml [initial_condition]:
+    gear up, 600,000 lb), trimmed and flown 2 minutes hands-off on the autopilot's altitude and
+    heading hold: altitude within 200 ft, speed steady, the engines below maximum climb N1."""
+    ev = ('<event name="e"><condition>simulation/sim-time-sec ge 0</condition>' + RUNNING
+          + '<set name="simulation/plugin-trim" value="1"/><set name="ap/altitude-hold" value="1"/>'
+          '<set name="ap/heading-hold" value="1"/></event>')
+    rows = csv_rows(cli("fly", "--no-rerun", flight_script(tmp_path, "cruise-fl350", ev, end=120.0),
+                        "--csv", "-", "--quiet", "--every", "120").stdout)
+    assert float(rows[-1]["time_s"]) == pytest.approx(120.0, abs=0.05)
+    assert float(rows[0]["inertia/weight-lbs"]) == pytest.approx(600000.0, abs=50.0)  # t = 1 s
+    h = [float(r["position/h-sl-ft"]) for r in rows]
+    vc = [float(r["velocities/vc-kts"]) for r in rows]
+    assert max(abs(v - 35000.0) for v in h) < 200.0
+    assert max(vc) - min(vc) < 2.0
+    climb = climb_n1_pct(35000.0, 0.8)
+    for r in rows:
+        for i in range(4):
+            assert 80.0 < float(r[f"propulsion/engine[{i}]/n1"]) < climb
 
 
 def test_autopilot_holds_altitude_and_heading_with_an_engine_out():
