@@ -33,6 +33,11 @@ def main() -> int:
             print(f"  windmill {alt} ft M{mach}: N1 {o.n1_pct:.1f} % N2 {o.n2_pct:.1f} % (referred "
                   f"relation {nref:.1f} %, band {0.6 * nref:.1f}-{1.4 * nref:.1f}); thrust "
                   f"{o.thrust_lbf:.0f} lbf")
+            # the same engine shut down at rest in the airstream: it breaks away and windmills
+            r = fly(m, inputs_at(m, alt, mach, lo, cutoff=True), [], 120.0, running=False,
+                    dt_s=0.02)[-1][1]
+            print(f"    from rest: N1 {r.n1_pct:.1f} % N2 {r.n2_pct:.1f} % after 120 s; thrust "
+                  f"{r.thrust_lbf:.0f} lbf")
         for alt, mach, st in ((20000, 0.75, False), (35000, 0.45, False), (15000, 0.45, True)):
             ev = [(0.5, dict(cutoff=True)), (60.5, dict(cutoff=False, ignition=True, starter=st))]
             rows = fly(m, inputs_at(m, alt, mach, lo), ev, 150.5, dt_s=0.02)

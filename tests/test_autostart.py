@@ -7,13 +7,14 @@ Bands from ../shared/reference/plausibility.md (ground start) and systems.md sec
 from __future__ import annotations
 
 import dataclasses
+import tomllib
 
 import pytest
 
 from conftest import ROOT
 from plugin.atmosphere import engine_face
 from plugin.config import ConfigError
-from plugin.interfaces import engine_inputs
+from plugin.interfaces import NO_FAULTS, Faults, engine_inputs
 from plugin.systems.autostart import (AutostartInputs, initial_state, load_autostart, step)
 
 CF6 = ROOT / "engines" / "cf6-class"
@@ -36,7 +37,8 @@ def degC_to_degR(c: float) -> float:
     return (c + 273.15) * 1.8
 
 
-def fly(eng, p, until_s, *, psia=50.0, fuel=True, limit_degR=None, crew=None, stop=None):
+def fly(eng, p, until_s, *, psia=50.0, fuel=True, limit_degR=None, crew=None, stop=None,
+        faults=NO_FAULTS):
     """Armed autostart with the starter switch held, the engine fed each frame with the
     autostart's outputs of the frame before. crew(t) -> (switch, crew_cutoff) overrides the
     crew's controls; stop(out) ends the flight early. Returns one row per frame:
@@ -50,7 +52,7 @@ def fly(eng, p, until_s, *, psia=50.0, fuel=True, limit_degR=None, crew=None, st
     rows, t = [], 0.0
     while t < until_s:
         inp = engine_inputs(0.0, p2, t2, PAMB, starter=starter, ignition=ignition,
-                            cutoff=cutoff, start_air_psia=psia, fuel=fuel)
+                            cutoff=cutoff, start_air_psia=psia, fuel=fuel, faults=faults)
         es, d = eng.step(es, inp, DT)
         t += DT
         switch, crew_cut = crew(t) if crew else (True, False)
@@ -118,38 +120,41 @@ def test_no_lightoff_aborts_purges_retries_and_gives_up(eng, p):
 
 
 def test_weak_start_air_waits_below_the_lowest_fuel_on_speed(eng, p):
-    """28 psia of start air motors the engine to only ~12 % N2: below the EEC's lowest fuel-on
+    """24 psia of start air motors the engine to only ~12 % N2: below the EEC's lowest fuel-on
     speed (15 %, PW-AMM) no fuel is given; the start waits for the crew (no abort)."""
-    rows = fly(eng, p, 60.0, psia=28.0)
+    rows = fly(eng, p, 60.0, psia=24.0)
     assert all(o.cutoff and o.state == "motoring" for _, o, _ in rows)
     assert 10.0 < rows[-1][2].n2_pct < p.min_fuel_n2_pct
 
 
 def test_hung_start_aborts(eng, p):
-    """The same 28 psia with an EEC that accepts fuel from 10 % N2 (a params copy): fuel at
-    maximum motoring, light-off, and N2 stagnates near 21 % (plausibility: a hung start stagnates,
-    e.g. near 34 % N2): the default hung rule aborts, fuel off."""
-    q = dataclasses.replace(p, min_fuel_n2_pct=10.0)
-    rows = fly(eng, q, 150.0, psia=28.0, stop=lambda o: o.state == "purge")
+    """A lean start schedule (the hung-start malfunction's start_fuel_scale,
+    engines/cf6-class/malfunctions.toml) on the normal supply: light-off, then N2 stagnates near
+    31 % (plausibility: a hung start stagnates, e.g. near 34 % N2): the default hung rule aborts,
+    fuel off."""
+    scale = tomllib.loads((CF6 / "malfunctions.toml").read_text())["hung-start"][
+        "start_fuel_scale"]
+    rows = fly(eng, p, 150.0, faults=Faults(start_fuel_scale=scale),
+               stop=lambda o: o.state == "purge")
     t, out, d = rows[-1]
     assert out.state == "purge" and "hung start" in out.event
     assert out.cutoff and not out.ignition and out.starter
-    assert d.lit and d.n2_pct < 30.0 and d.phase != "run"
+    assert d.lit and d.n2_pct < 40.0 and d.phase != "run"
     t_light = next(t for t, _, d in rows if d.lit)
-    assert t - t_light >= q.hung_time_s
+    assert t - t_light >= p.hung_time_s
 
 
 def test_slow_start_is_not_a_hung_start(eng, p):
-    """34 psia: the lowest supply that reaches the 15 % fuel-on speed; the start is slow (N2
-    gains 0.2-0.3 %/s) but keeps going, and completes without an abort."""
+    """34 psia, a weak supply (28 psia is about the lowest that reaches the 15 % fuel-on
+    speed): the start is slow but keeps going, and completes without an abort."""
     rows = fly(eng, p, 240.0, psia=34.0, stop=lambda o: o.state in ("done", "purge"))
     assert rows[-1][1].state == "done", events(rows)
 
 
 def test_hot_start_aborts_before_the_limit(eng, p):
-    """A start limit just above this start's EGT path (the normal start peaks near 376 C): the
+    """A start limit just below this start's EGT peak (the normal start peaks near 607 C): the
     EEC aborts as the EGT heads for it, fuel off, before it is crossed."""
-    limit = degC_to_degR(360.0)
+    limit = degC_to_degR(590.0)
     rows = fly(eng, p, 120.0, limit_degR=limit, stop=lambda o: o.state == "purge")
     t, out, d = rows[-1]
     assert out.state == "purge" and "hot start" in out.event

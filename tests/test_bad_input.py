@@ -139,7 +139,7 @@ def copy_cf6(tmp_path):
 
 @pytest.mark.parametrize("file,old,new,expect", [
     ("control.toml", "ru_decel = [", "ru_decel = [99.0, ", "expected 7 values, got 8"),
-    ("control.toml", "ru_decel = [18.0,", "ru_decel = [60.0,", "must lie below ru_accel"),
+    ("control.toml", "ru_decel = [24.0,", "ru_decel = [60.0,", "must lie below ru_accel"),
     ("engine.toml", "passes = 3 ", "passes = 2.5 ", "must be a whole number of passes"),
     ("engine.toml", "thrust_target_lbf = 58000.0", "thrust_target_lbf = 158000.0",
      "not reachable with this cycle"),

@@ -10,9 +10,11 @@ GEXX 2,450 lbf ft), start schedules x2 (hot) and x0.6 (hung)."""
 from __future__ import annotations
 
 import math
+import tomllib
 
 import pytest
 
+from conftest import ROOT
 from plugin.atmosphere import flight_condition
 from plugin.cycle.phases import LOW
 from plugin.engines import load_engine
@@ -164,10 +166,13 @@ def test_a_rich_start_schedule_is_a_hot_start(name, scale):
 
 @pytest.mark.parametrize("name", ["cf6-class", "gexx"])
 def test_a_lean_start_schedule_is_a_hung_start(name):
-    """x0.6: the light-off (at the nominal light-off fuel) happens, then N2 stagnates below
-    50 % with the starter engaged (cf6-class about 30 %, GEXX about 27.5 %)."""
+    """The hung-start malfunction's scale (engines/<name>/malfunctions.toml: cf6-class x0.35,
+    GEXX x0.6): the light-off (at the nominal light-off fuel) happens, then N2 stagnates below
+    50 % with the starter engaged (cf6-class about 31 %, GEXX about 27.5 %)."""
     eng = load_engine(name)
-    outs = ground_start(eng, Faults(start_fuel_scale=0.6), 90.0)
+    scale = tomllib.loads((ROOT / "engines" / name / "malfunctions.toml").read_text())[
+        "hung-start"]["start_fuel_scale"]
+    outs = ground_start(eng, Faults(start_fuel_scale=scale), 90.0)
     i_lit = next(i for i, o in enumerate(outs) if o.lit)
     after = outs[i_lit:]
     assert len(after) * DT >= 75.0

@@ -99,9 +99,13 @@ def generate(eng, progress=None):
 
 def _fill(table):
     """Unconverged points filled along the speed ratio: linear between the nearest converged
-    neighbours, or extrapolated from the two nearest on one side."""
+    neighbours, or extrapolated from the two nearest on one side. Where hardly any speed ratio
+    converges (a lit burner at a few tenths of a percent N2, fuel that the engine-driven pump
+    never delivers there: fullrange.FullRangeEngine.pump_pph), the nearest fuel flow's values at
+    the same speeds."""
     filled = []
     x = np.asarray(N1_RATIO)
+    empty = []
     for i, j, m in np.ndindex(len(RAM), len(N2C_PCT), len(QC_LBM_S)):
         line = table[i, j, :, m]
         bad = np.isnan(line[:, 0])
@@ -109,8 +113,8 @@ def _fill(table):
             continue
         good = np.flatnonzero(~bad)
         if len(good) < 2:
-            raise RuntimeError(f"sub-idle tables: the low-speed gas path does not converge at ram "
-                               f"{RAM[i]}, N2c {N2C_PCT[j]} %, qc {QC_LBM_S[m]} for any N1 ratio")
+            empty.append((i, j, m))
+            continue
         for k in np.flatnonzero(bad):
             lo, hi = good[good < k], good[good > k]
             a, b = (lo[-1], hi[0]) if len(lo) and len(hi) else \
@@ -118,7 +122,22 @@ def _fill(table):
             f = (x[k] - x[a]) / (x[b] - x[a])
             line[k] = line[a] + f * (line[b] - line[a])
             filled.append((i, j, int(k), m))
+    for i, j, m in empty:
+        done = [n for n in range(len(QC_LBM_S)) if (i, j, n) not in empty]
+        if not done or N2C_PCT[j] >= PUMP_FREE_N2C_PCT:
+            raise RuntimeError(f"sub-idle tables: the low-speed gas path does not converge at ram "
+                               f"{RAM[i]}, N2c {N2C_PCT[j]} %, qc {QC_LBM_S[m]} for any N1 ratio")
+        n = min(done, key=lambda q: abs(q - m))
+        for k in range(len(N1_RATIO)):
+            if np.isnan(table[i, j, k, m, 0]):
+                table[i, j, k, m] = table[i, j, k, n]
+                filled.append((i, j, k, m))
     return table, filled
+
+
+# below this corrected N2 a fuel point that does not converge is held from the nearest fuel flow
+# that does (no engine-driven pump delivers there: lowspeed.toml pump_delivers_pct is 5 %)
+PUMP_FREE_N2C_PCT = 3.0
 
 
 def write_toml(path: Path, table, filled, provenance: dict) -> None:
