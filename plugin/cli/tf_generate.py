@@ -20,6 +20,9 @@ def add_parser(sub) -> None:
     ap.add_argument("engine", metavar="ENGINE", help="an engine folder name under engines/")
     ap.add_argument("--out", help="write here instead of ENGINE/tf.toml (the sub-idle tables go "
                     "beside it, as OUT_subidle.toml)")
+    ap.add_argument("--subidle-only", action="store_true",
+                    help="regenerate only the sub-idle tables (seconds; they come from the "
+                    "low-speed gas path alone); the main tables must already be current")
     ap.add_argument("--alts", help="grid altitudes, ft, comma-separated (default "
                     + ",".join(f"{a:g}" for a in gen.ALT_FT) + ")")
     ap.add_argument("--machs", help="grid Mach numbers, comma-separated (default "
@@ -65,15 +68,19 @@ def main(args) -> int:
     machs = _grid(args.machs, gen.MACH, "--machs", 0.0, 0.95)
     t0 = time.perf_counter()
     show = sys.stderr.isatty()
-    nodes = gen.baselines(at, _progress(show, "flight conditions", 5), alts, machs)
-    if show:
-        print(file=sys.stderr)
     prov = dict(generator="plugin.tf.generate", generator_version=gen.GENERATOR_VERSION,
                 engine=at.p.name, engine_data_sha256=gen.data_hash(folder),
                 date=datetime.date.today().isoformat())
-    gen.write_toml(out, nodes, prov, alts, machs)
-    print(f"{out}: {len(nodes)} flight conditions x up to {len(gen.LEVERS)} power settings in "
-          f"{time.perf_counter() - t0:.1f} s")
+    if args.subidle_only:
+        from ..tf.model import load_tf
+        load_tf(folder, at)                # refuses main tables made from other engine data
+    else:
+        nodes = gen.baselines(at, _progress(show, "flight conditions", 5), alts, machs)
+        if show:
+            print(file=sys.stderr)
+        gen.write_toml(out, nodes, prov, alts, machs)
+        print(f"{out}: {len(nodes)} flight conditions x up to {len(gen.LEVERS)} power settings "
+              f"in {time.perf_counter() - t0:.1f} s")
     t1 = time.perf_counter()
     table, filled = st.generate(eng, _progress(show, "sub-idle slices", 20))
     if show:

@@ -72,12 +72,16 @@ def generate(eng, progress=None):
         inp = engine_inputs(0.0, P_SL_PSIA * rec, T_SL_DEGR, P_SL_PSIA / ram)
         for j, n2c in enumerate(N2C_PCT):
             n2 = n2c / 100.0 * n2d
-            for k, ratio in enumerate(N1_RATIO):
+            # from the fan's highest speed ratio down, each ratio starting from the last one's
+            # solutions (per fuel flow): at a stopped fan the balance converges only from nearby
+            beside = [None] * len(QC_LBM_S)
+            for k in range(len(N1_RATIO) - 1, -1, -1):
+                ratio = N1_RATIO[k]
                 n1 = max(ratio * n2c, N2C_PCT[0]) / 100.0 * n1d
                 r1, r2 = n1 / a["n1_idle_rpm"], n2 / a["n2_idle_rpm"]
                 x = None
                 for m, qc in enumerate(QC_LBM_S):
-                    guesses = ([x] if x is not None else []) + [
+                    guesses = [g for g in (x, beside[m]) if g is not None] + [
                         [r1, min(r1, r2), ram, ram], [r1, min(r1, r2), 1.2 * ram, ram],
                         [0.0, 0.0, ram, ram]]
                     for g in guesses:
@@ -88,7 +92,7 @@ def generate(eng, progress=None):
                     if not ok:
                         x = None
                         continue
-                    x = xs
+                    x = beside[m] = xs
                     table[i, j, k, m] = np.array((
                         r.pw_hpt - r.pw_hpc, r.pw_lpt - r.pw_fan - r.pw_booster, r.w2, r.w21,
                         r.p3, r.t3, r.w36, r.t4, r.t45, r.fg_core, r.fg_bypass)) / scale
