@@ -6,7 +6,6 @@ Bands from ../shared/reference/plausibility.md (ground start) and systems.md sec
 
 from __future__ import annotations
 
-import dataclasses
 import tomllib
 
 import pytest
