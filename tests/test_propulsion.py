@@ -6,6 +6,7 @@ from __future__ import annotations
 import pytest
 
 from conftest import ROOT, cli, csv_rows
+from plugin.engines import load_engine
 
 pytestmark = pytest.mark.slow          # flies JSBSim (the integration part)
 
@@ -132,4 +133,5 @@ def test_switch_below_idle_is_bumpless_and_the_start_goes_on(start, to, t_switch
         p.step(t, dt, amb, [c])
         t += dt
     o = p.outs[0]
-    assert o.phase == "run" and o.n2_pct == pytest.approx(58.0, abs=1.0)
+    ground_idle = load_engine("cf6-class").running_model.p.control.n2_min_pct   # control.toml
+    assert o.phase == "run" and o.n2_pct == pytest.approx(ground_idle, abs=1.0)

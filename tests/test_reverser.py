@@ -15,7 +15,7 @@ from plugin.systems import reverser as rv
 
 ENGINES = Path(__file__).resolve().parent.parent / "engines"
 RATED_TO_LBF = 57_900.0            # CF6-80C2B1F rated take-off thrust (OM-425)
-IDLE_SUPPLY_PSID = 43.0            # cf6-class ground idle P3 58 psia less ambient
+IDLE_SUPPLY_PSID = 24.3            # cf6-class ground idle P3 39 psia less ambient
 MAX_REV_SUPPLY_PSID = 300.0        # P3 at maximum reverse (~312 psia) less ambient
 FT_S_PER_KT = 1.6878098571
 
@@ -164,8 +164,8 @@ def test_travel_speed_follows_the_supply(p):
     def t_deploy(supply):
         trace, _ = run(p, inputs(1.0, supply=supply), 10.0, 1 / 120)
         return first(trace, lambda o: o.deployed)
-    weak, normal = t_deploy(25.0), t_deploy(IDLE_SUPPLY_PSID)
-    assert weak > 1.5 * normal                          # (25-10)/(43-10) of the speed
+    weak, normal = t_deploy(17.0), t_deploy(IDLE_SUPPLY_PSID)
+    assert weak > 1.5 * normal                          # (17-10)/(24.3-10) of the speed
 
 
 @pytest.mark.parametrize("dt_s", [1 / 30, 0.25])

@@ -155,10 +155,11 @@ def _envelope_result(model: str, pts: list[dict], quick: bool) -> Result:
     failed_inside = [p for p in inside if not p["relit"]]
     picture = Plot(f"Windmill relight over the envelope ({model})", "calibrated airspeed KCAS kt",
                    "pressure altitude ft", [
-                       Series(f"relit within {RELIGHT_S:.0f} s", [p["kcas"] for p in ok_pts],
-                              [p["alt_ft"] for p in ok_pts], points=True),
-                       Series(f"no run within {RELIGHT_S:.0f} s", [p["kcas"] for p in bad_pts],
-                              [p["alt_ft"] for p in bad_pts], points=True)],
+                       Series(name, [p["kcas"] for p in group], [p["alt_ft"] for p in group],
+                              points=True)
+                       for name, group in ((f"relit within {RELIGHT_S:.0f} s", ok_pts),
+                                           (f"no run within {RELIGHT_S:.0f} s", bad_pts))
+                       if group],                    # a class with no point has no series
                    [_envelope_band(max(p["kcas"] for p in pts), max(p["alt_ft"] for p in pts))])
     times = Plot(f"Windmill relight: fuel on to run ({model})", "calibrated airspeed KCAS kt",
                  "fuel on to run s", bands=[Band("light-up within 30 s (A320neo)", RELIGHT_S,
