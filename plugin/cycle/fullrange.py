@@ -191,7 +191,7 @@ class FullRangeEngine:
             if adapter.idle_fixed else None
         self.low = SubIdleModel(self.low_params) if low_model is None else low_model(self)
         # the engine-driven fuel pump (HP gearbox): its delivery at design N2 is the control's
-        # maximum fuel flow, in proportion to N2 below (what a seized core still gets)
+        # maximum fuel flow (pump_pph: nothing below pump_delivers_pct, in proportion above)
         self._wf_pump_pph = adapter.wf_max_pph(full)
         if data.starter.cutout_pct >= 100.0 * self.anchor["n2_idle_rpm"] / self.n2_design_rpm:
             raise ValueError(f"{full.p.name}: starter cut-out {data.starter.cutout_pct} % is not "
