@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .jit import kernel
 from .units import G_LBM_FT_PER_LBF_S2, GAMMA_AIR, P_SL_PSIA, R_AIR_FT_LBF_PER_LBM_DEGR, T_SL_DEGR
 
 # Layer base altitudes (ft, geopotential), base temperatures (degR), lapse rates (degR/ft)
@@ -50,6 +51,7 @@ def isa(alt_ft: float, disa_degR: float = 0.0) -> tuple[float, float]:
     return p, t + disa_degR
 
 
+@kernel
 def pressure_altitude_ft(pamb_psia: float) -> float:
     """The pressure altitude (ft) of a static pressure: isa()'s inverse in the troposphere and
     the isothermal layer above it (clamped to -2,000 and 65,617 ft)."""

@@ -5,9 +5,15 @@
   linearly beyond the ends (the inline lookups of CMP2X).
 - ``crvx1_*``: unequally spaced, clamped, with a remembered index that moves at most one interval
   per call after the first, binary-searched, call (GEXX CRVX1).
+
+All but fct are kernels (plugin/jit.py): the component maps read them compiled, over tuples or
+slices of their packed arrays. fct is the interpreter's (the control's schedules); fct_k is the
+same function compiled.
 """
 
 from __future__ import annotations
+
+from .jit import kernel
 
 
 def fct(x: float, x0: float, dx: float, ys: tuple[float, ...]) -> float:
@@ -22,6 +28,10 @@ def fct(x: float, x0: float, dx: float, ys: tuple[float, ...]) -> float:
     return ys[0]
 
 
+fct_k = kernel(fct)
+
+
+@kernel
 def segment(x: float, x0: float, inv_dx: float, n: int) -> tuple[int, float]:
     """Interval index (clamped to 0..n-2) and unclamped fraction for an equally spaced table."""
     pos = (x - x0) * inv_dx
@@ -33,10 +43,11 @@ def segment(x: float, x0: float, inv_dx: float, n: int) -> tuple[int, float]:
     return i, pos - i
 
 
+@kernel
 def crvx1_search(xs: tuple[float, ...], x: float) -> int:
     """Interval index of x (already clamped) by the seed's bisection (CRVX1, LSWTCH true)."""
     lo, hi, prev = 1, len(xs), 1          # 1-based, as the listing
-    while True:
+    while hi > 0:                         # always (a bounded loop for the compiler)
         mid = (lo + hi) // 2
         if mid == prev:
             return mid - 1
@@ -45,8 +56,10 @@ def crvx1_search(xs: tuple[float, ...], x: float) -> int:
             lo = mid
         else:
             hi = mid
+    return 0
 
 
+@kernel
 def crvx1_step(xs: tuple[float, ...], x: float, i: int) -> int:
     """Remembered-index update: one interval at most per call (CRVX1, LSWTCH false)."""
     if xs[i + 1] < x:
@@ -56,6 +69,7 @@ def crvx1_step(xs: tuple[float, ...], x: float, i: int) -> int:
     return i
 
 
+@kernel
 def crvx1_value(xs: tuple[float, ...], ys: tuple[float, ...], x: float, i: int) -> float:
     """Linear value on interval i, in the listing's order of operations."""
     d = xs[i] - xs[i + 1]

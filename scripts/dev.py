@@ -41,7 +41,7 @@ def ensure_env() -> None:
         print(f"creating {VENV}", flush=True)
         venv.EnvBuilder(with_pip=True).create(VENV)
     print("installing the package and its dependencies jsbsim, numpy, pymavlink, rerun-sdk, "
-          "pytest (first run only, about 30 s)", flush=True)
+          "numba, pytest (first run only, about 40 s)", flush=True)
     pip_install(["-e", f"{ROOT}[test]"])
     STAMP.write_text(want)
 

@@ -16,7 +16,7 @@ import pytest
 from plugin import paths
 
 ROOT = Path(__file__).resolve().parent.parent
-DEPS = ("jsbsim", "numpy", "pymavlink", "rerun")
+DEPS = ("jsbsim", "numpy", "pymavlink", "rerun", "numba")
 # what `pip install .` would not need: kept out of the copy the wheel is built from
 NOT_SOURCE = (".git", ".venv", "build", "dist", "logs", "*.egg-info", "__pycache__", "*.pyc",
               ".pytest_cache")

@@ -34,44 +34,233 @@ alone; the limiters (N1 max, N2 max, EGT), the idles and the schedules stay.
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+import numpy as np
 
 from ..atmosphere import pressure_altitude_ft
 from ..config import Section, load, num, nums
 from ..interfaces import NO_FAULTS, TRUE_SENSORS
-from ..tables import fct
+from ..jit import kernel
+from ..tables import fct_k
 from ..units import T_SL_DEGR
+from . import ratings as rt
 from .ratings import Ratings
 
 LOOPS = ("n1", "n2min", "n1max", "n2max", "egt", "decel", "wfmin", "accel", "wfmax")
 TRIM_LOOPS = ("n1", "n1max", "n2max", "egt")     # steady loops at which the trim has learned
 
 
-def _where(xs: tuple[float, ...], x: float) -> tuple[int, float]:
+# the packed form the kernels read (pack_control): the scalars, then where each table starts and
+# how long it is (a pair per table), then the tables; the ratings (ratings.pack_ratings) last
+SCALARS = ("sample_period_s", "n1c_idle_pct", "n1c_max_pct", "n2_min_pct", "k_n1_per_s",
+           "tau_n1_s", "k_n2_per_s", "tau_n2_s", "tau_idle_s", "k_egt_per_s", "k_trim_per_s",
+           "tau_trim_s", "trim_max_pct", "trim_band_pct", "boost_per_n1", "boost_max_pct",
+           "ru_n2c0_pct", "ru_dn2c_pct", "wf_min_pph", "wf_max_pph", "n1_max_pct", "n2_max_pct",
+           "egt_max_degR")
+(C_SAMPLE, C_N1C_IDLE, C_N1C_MAX, C_N2_MIN, C_K_N1, C_TAU_N1, C_K_N2, C_TAU_N2, C_TAU_IDLE,
+ C_K_EGT, C_K_TRIM, C_TAU_TRIM, C_TRIM_MAX, C_TRIM_BAND, C_BOOST_GAIN, C_BOOST_MAX, C_RU_N2C0,
+ C_RU_DN2C, C_WF_MIN, C_WF_MAX, C_N1_MAX, C_N2_MAX, C_EGT_MAX) = range(23)
+C_HAS_RATINGS = 23
+TABLES = ("idle_mach", "idle_alt_ft", "flight_idle_n2_pct", "approach_idle_n2_pct", "ru_accel",
+          "ru_decel", "alt_mach", "alt_n1c_pct", "alt_n2c_pct")
+(T_IDLE_MACH, T_IDLE_ALT, T_FLIGHT_IDLE, T_APPROACH_IDLE, T_RU_ACCEL, T_RU_DECEL, T_ALT_MACH,
+ T_ALT_N1C, T_ALT_N2C, T_RATINGS) = range(10)
+C_TABLES = 24
+C_HEAD = C_TABLES + 2 * 10
+# the sensed vector (interfaces.Sensed's order; NaN: the true value)
+S_N1, S_N2, S_P3, S_T2, S_EGT = range(5)
+
+
+@kernel
+def table(c, k):
+    o = int(c[C_TABLES + 2 * k])
+    return c[o:o + int(c[C_TABLES + 2 * k + 1])]
+
+
+@kernel
+def where(xs, x):
     """Interval index and fraction of x on the increasing axis xs, clamped to its ends (a
     one-point axis: 0, 0)."""
-    if x <= xs[0] or len(xs) == 1:
+    n = xs.shape[0]
+    if x <= xs[0] or n == 1:
         return 0, 0.0
-    if x >= xs[-1]:
-        return len(xs) - 2, 1.0
-    i = bisect_right(xs, x) - 1
+    if x >= xs[n - 1]:
+        return n - 2, 1.0
+    i = 0
+    while xs[i + 1] <= x:
+        i += 1
     return i, (x - xs[i]) / (xs[i + 1] - xs[i])
 
 
-def _bilinear(xs, ys, table, x, y) -> float:
-    """table (len(xs) rows of len(ys), row-major) at (x, y), clamped to the axes."""
-    i, f = _where(xs, x)
-    j, g = _where(ys, y)
-    n = len(ys)
-
-    def on_row(k: int) -> float:
-        a = table[k * n + j]
-        return a + g * (table[k * n + j + 1] - a) if g else a
-    v = on_row(i)
-    if f:
-        v += f * (on_row(i + 1) - v)
+@kernel
+def bilinear(xs, ys, tab, x, y):
+    """tab (len(xs) rows of len(ys), row-major) at (x, y), clamped to the axes."""
+    i, f = where(xs, x)
+    j, g = where(ys, y)
+    n = ys.shape[0]
+    v = tab[i * n + j]
+    if g != 0.0:
+        v = v + g * (tab[i * n + j + 1] - v)
+    if f != 0.0:
+        a = tab[(i + 1) * n + j]
+        if g != 0.0:
+            a = a + g * (tab[(i + 1) * n + j + 1] - a)
+        v += f * (a - v)
     return v
+
+
+@kernel
+def n1c_demand_pct(c, lever, t2_degR, alt_ft):
+    """The lever's corrected N1 demand (% of design) at this TAT and pressure altitude."""
+    if c[C_HAS_RATINGS] == 0.0:
+        return c[C_N1C_IDLE] + lever * (c[C_N1C_MAX] - c[C_N1C_IDLE])
+    return rt.demand_n1c_pct(table(c, T_RATINGS), lever, c[C_N1C_IDLE], t2_degR, alt_ft)
+
+
+@kernel
+def line_n2c_pct(c, n1c_pct, mach):
+    """Corrected N2 (%) of the steady operating line at this corrected N1 and Mach number
+    (bilinear; continued linearly past the ends of the N1 axis)."""
+    xs = table(c, T_ALT_N1C)
+    n = xs.shape[0]
+    j, g = where(table(c, T_ALT_MACH), mach)
+    if n1c_pct < xs[0]:
+        i, f = 0, (n1c_pct - xs[0]) / (xs[1] - xs[0])
+    elif n1c_pct > xs[n - 1]:
+        i, f = n - 2, 1.0 + (n1c_pct - xs[n - 1]) / (xs[n - 1] - xs[n - 2])
+    else:
+        i, f = where(xs, n1c_pct)
+    ys = table(c, T_ALT_N2C)
+    a = ys[j * n + i]
+    v = a + f * (ys[j * n + i + 1] - a)
+    if g != 0.0:
+        a = ys[(j + 1) * n + i]
+        v += g * (a + f * (ys[(j + 1) * n + i + 1] - a) - v)
+    return v
+
+
+@kernel
+def idle_n2_pct(c, on_ground, approach, mach, alt_ft):
+    """The idle in force (physical N2, %): ground idle on the ground; in the air the flight
+    idle of this Mach and altitude; approach idle where the airplane selects it."""
+    if on_ground and not approach:
+        return c[C_N2_MIN]
+    tab = table(c, T_APPROACH_IDLE) if approach else table(c, T_FLIGHT_IDLE)
+    v = bilinear(table(c, T_IDLE_MACH), table(c, T_IDLE_ALT), tab, mach, alt_ft)
+    return v if v > c[C_N2_MIN] else c[C_N2_MIN]
+
+
+@kernel
+def loop_errors(c, n1c_dem, t2_degR, n1, n2, egt_degR, idle_pct, n1d, n2d):
+    """Proportional errors of the N1 demand, idle, N1 max, N2 max and EGT loops (positive: the
+    loop wants more fuel)."""
+    e_n1 = n1c_dem / 100.0 * math.sqrt(t2_degR / T_SL_DEGR) - n1 / n1d
+    e_n1max = c[C_N1_MAX] / 100.0 - n1 / n1d
+    e_n2max = c[C_N2_MAX] / 100.0 - n2 / n2d
+    e_egt = (c[C_EGT_MAX] - egt_degR) / 1000.0
+    e_n2min = idle_pct / 100.0 - n2 / n2d
+    return e_n1, e_n2min, e_n1max, e_n2max, e_egt
+
+
+@kernel
+def control_step(c, lever, on_ground, approach, mach, pamb_psia, t2_degR, sensed, alternate,
+                 dt_s, n1, n2, n1dot, n2dot, p3_psia, egt_degR, ru, trim, n1d, n2d):
+    """TurbofanControl.step: fuel flow (pph), ratio units and trim after one control step."""
+    t2 = t2_degR
+    if sensed[S_N1] == sensed[S_N1]:
+        n1 = sensed[S_N1] / 100.0 * n1d
+    if sensed[S_N2] == sensed[S_N2]:
+        n2 = sensed[S_N2] / 100.0 * n2d
+    if sensed[S_P3] == sensed[S_P3]:
+        p3_psia = sensed[S_P3]
+    if sensed[S_T2] == sensed[S_T2]:
+        t2 = sensed[S_T2]
+    if sensed[S_EGT] == sensed[S_EGT]:
+        egt_degR = sensed[S_EGT]
+    alt_ft = pressure_altitude_ft(pamb_psia)                 # once per step
+    n1c_dem = n1c_demand_pct(c, lever, t2, alt_ft)
+    e_n1, e_n2min, e_n1max, e_n2max, e_egt = loop_errors(
+        c, n1c_dem, t2, n1, n2, egt_degR, idle_n2_pct(c, on_ground, approach, mach, alt_ft),
+        n1d, n2d)
+    d1 = c[C_TAU_N1] * n1dot / n1d
+    d2 = c[C_TAU_N2] * n2dot / n2d
+    rth = math.sqrt(t2 / T_SL_DEGR)
+    if alternate:                          # no N1 feedback: neither trim nor boost
+        trim = 0.0
+        boost = 0.0
+    else:
+        # while the fan lags its demand the core is asked a little more (at most
+        # boost_max_pct): the fan's acceleration comes from the core's gas; none once N1 is
+        # there
+        boost = c[C_BOOST_GAIN] * e_n1
+        bm = c[C_BOOST_MAX] / 100.0
+        boost = bm if boost > bm else -bm if boost < -bm else boost
+    n2c_dem = line_n2c_pct(c, n1c_dem, mach)
+    e_gov = n2c_dem / 100.0 * rth - n2 / n2d + trim + boost
+    gov = c[C_K_N2] * (e_gov - d2)
+    lim = min(c[C_K_N1] * (e_n1max - d1), c[C_K_N2] * (e_n2max - d2), c[C_K_EGT] * e_egt)
+    # the idle governor has its own lead: a deceleration's N2 rate arrives at idle with a
+    # weak core whose EGT follows its fuel steeply, and it must take the fuel up before N2
+    # crosses idle, not after (the chop's undershoot and EGT rebound)
+    idle = c[C_K_N2] * (e_n2min - c[C_TAU_IDLE] * n2dot / n2d)
+    r = gov if gov < lim else lim
+    governing = gov <= lim and gov >= idle
+    if idle > r:
+        r = idle
+    ru_new = ru * math.exp(r * dt_s)       # exact for a constant request: rate-independent
+    n2c = 100.0 * n2 / n2d / rth
+    lo = rth * fct_k(n2c, c[C_RU_N2C0], c[C_RU_DN2C], table(c, T_RU_DECEL))
+    hi = rth * fct_k(n2c, c[C_RU_N2C0], c[C_RU_DN2C], table(c, T_RU_ACCEL))
+    if ru_new < lo:
+        ru_new, governing = lo, False
+    elif ru_new > hi:
+        ru_new, governing = hi, False
+    wf = ru_new * p3_psia
+    if wf < c[C_WF_MIN]:
+        wf, governing = c[C_WF_MIN], False
+    elif wf > c[C_WF_MAX]:
+        wf, governing = c[C_WF_MAX], False
+    band = c[C_TRIM_BAND] / 100.0
+    lead = c[C_TAU_TRIM] * n1dot / n1d
+    if governing and not alternate and -band < e_gov < band and -band < lead < band:
+        # once the core is near its demand and the fan nearly steady, the fan's error, led
+        # by its rate (where it is heading), trims the N2 demand (a large one, a biased N1
+        # sensor or a dragging fan, in steps: the core follows, the fan follows the core);
+        # the fan's lag behind the core in a transient is not learned
+        trim += c[C_K_TRIM] * (e_n1 - lead) * dt_s
+        m = c[C_TRIM_MAX] / 100.0
+        trim = m if trim > m else -m if trim < -m else trim
+    return wf, wf / p3_psia, trim
+
+
+@kernel
+def ru_limits(c, t2_degR, n2_rpm, n2d):
+    """Deceleration and acceleration schedule values (Wf/P3) at this core speed."""
+    rth = math.sqrt(t2_degR / T_SL_DEGR)
+    n2c = 100.0 * n2_rpm / n2d / rth
+    return (rth * fct_k(n2c, c[C_RU_N2C0], c[C_RU_DN2C], table(c, T_RU_DECEL)),
+            rth * fct_k(n2c, c[C_RU_N2C0], c[C_RU_DN2C], table(c, T_RU_ACCEL)))
+
+
+def pack_control(ctl: "TurbofanControl") -> np.ndarray:
+    head = [float(getattr(ctl, k)) for k in SCALARS] + [0.0 if ctl.ratings is None else 1.0]
+    tabs = [np.array(getattr(ctl, k), dtype=np.float64) for k in TABLES]
+    tabs.append(ctl.ratings.packed if ctl.ratings is not None else np.zeros(0))
+    at = C_HEAD
+    for t in tabs:
+        head += [float(at), float(len(t))]
+        at += len(t)
+    assert len(head) == C_HEAD
+    return np.concatenate([np.array(head)] + tabs)
+
+
+def sensed_vector(sn) -> np.ndarray:
+    """The kernels' form of a Sensed record: NaN where the control reads the true value."""
+    return np.array([math.nan if v is None else float(v) for v in sn], dtype=np.float64)
+
+
+TRUE_SENSED = sensed_vector(TRUE_SENSORS)
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,6 +304,10 @@ class TurbofanControl:
     n1_max_pct: float = 0.0
     n2_max_pct: float = 0.0
     egt_max_degR: float = 0.0
+    packed: np.ndarray = field(default=None, compare=False, repr=False)   # derived: the kernels'
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "packed", pack_control(self))
 
     @property
     def trim_band(self) -> float:
@@ -147,12 +340,9 @@ class TurbofanControl:
                        alt_ft: float | None = None) -> float:
         """The lever's corrected N1 demand (% of design) at this TAT and static pressure
         (alt_ft: its pressure altitude, when already known)."""
-        r = self.ratings
-        if r is None:
-            return self.n1c_idle_pct + lever * (self.n1c_max_pct - self.n1c_idle_pct)
         if alt_ft is None:
             alt_ft = pressure_altitude_ft(pamb_psia)
-        return r.demand_n1c_pct(lever, self.n1c_idle_pct, t2_degR, alt_ft)
+        return n1c_demand_pct(self.packed, float(lever), float(t2_degR), float(alt_ft))
 
     def n1_demand_rpm(self, inp, t2_degR: float, n1_design_rpm: float) -> float:
         n1c = self.n1c_demand_pct(inp.command.lever, t2_degR, inp.flight.pamb_psia)
@@ -161,23 +351,7 @@ class TurbofanControl:
     def line_n2c_pct(self, n1c_pct: float, mach: float) -> float:
         """Corrected N2 (%) of the steady operating line at this corrected N1 and Mach number
         (bilinear; continued linearly past the ends of the N1 axis)."""
-        xs, n = self.alt_n1c_pct, len(self.alt_n1c_pct)
-        j, g = _where(self.alt_mach, mach)
-        if n1c_pct < xs[0]:
-            i, f = 0, (n1c_pct - xs[0]) / (xs[1] - xs[0])
-        elif n1c_pct > xs[-1]:
-            i, f = n - 2, 1.0 + (n1c_pct - xs[-1]) / (xs[-1] - xs[-2])
-        else:
-            i, f = _where(xs, n1c_pct)
-        ys = self.alt_n2c_pct
-
-        def on_line(k: int) -> float:
-            a = ys[k * n + i]
-            return a + f * (ys[k * n + i + 1] - a)
-        v = on_line(j)
-        if g:
-            v += g * (on_line(j + 1) - v)
-        return v
+        return line_n2c_pct(self.packed, float(n1c_pct), float(mach))
 
     def n2_line_demand_rpm(self, inp, t2_degR: float, n1_design_rpm: float,
                            n2_design_rpm: float) -> float:
@@ -190,100 +364,36 @@ class TurbofanControl:
         """The idle in force (physical N2, %): ground idle on the ground; in the air the flight
         idle of this Mach and altitude; approach idle where the airplane selects it (in the air,
         and for a few seconds after touchdown)."""
-        c = inp.command
-        if c.on_ground and not c.approach:      # (approach idle is held after touchdown)
-            return self.n2_min_pct
-        fl = inp.flight
-        table = self.approach_idle_n2_pct if c.approach else self.flight_idle_n2_pct
-        v = _bilinear(self.idle_mach, self.idle_alt_ft, table, fl.mach,
-                      pressure_altitude_ft(fl.pamb_psia) if alt_ft is None else alt_ft)
-        return v if v > self.n2_min_pct else self.n2_min_pct
+        c, fl = inp.command, inp.flight
+        if alt_ft is None:
+            alt_ft = pressure_altitude_ft(fl.pamb_psia)
+        return idle_n2_pct(self.packed, bool(c.on_ground), bool(c.approach), float(fl.mach),
+                           float(alt_ft))
 
     def _errors(self, inp, t2_degR, n1, n2, egt_degR, n1d, n2d, n1c_dem=None, alt_ft=None):
         """Proportional errors of every loop (positive: the loop wants more fuel); n1c_dem: the
         lever's corrected N1 demand (%), alt_ft: the pressure altitude, when already known."""
+        if alt_ft is None:
+            alt_ft = pressure_altitude_ft(inp.flight.pamb_psia)
         if n1c_dem is None:
             n1c_dem = self.n1c_demand_pct(inp.command.lever, t2_degR, inp.flight.pamb_psia,
                                           alt_ft)
-        e_n1 = n1c_dem / 100.0 * math.sqrt(t2_degR / T_SL_DEGR) - n1 / n1d
-        e_n1max = self.n1_max_pct / 100.0 - n1 / n1d
-        e_n2max = self.n2_max_pct / 100.0 - n2 / n2d
-        e_egt = (self.egt_max_degR - egt_degR) / 1000.0
-        e_n2min = self.idle_n2_pct(inp, alt_ft) / 100.0 - n2 / n2d
-        return e_n1, e_n2min, e_n1max, e_n2max, e_egt
+        return loop_errors(self.packed, float(n1c_dem), float(t2_degR), float(n1), float(n2),
+                           float(egt_degR), self.idle_n2_pct(inp, alt_ft), float(n1d),
+                           float(n2d))
 
     def step(self, inp, dt_s, n1, n2, n1dot, n2dot, p3_psia, egt_degR, ru, trim, n1d, n2d):
         """Fuel flow (pph), ratio units and trim after one control step, from the true speeds,
         P3 and EGT or, where inp.sensed has a reading, from that; in alternate mode (inp.faults'
-        n1_control_lost) without the trim (no N1 feedback)."""
-        t2 = inp.flight.t2_degR
-        sn = inp.sensed
-        if sn is not TRUE_SENSORS:
-            if sn.n1_pct is not None:
-                n1 = sn.n1_pct / 100.0 * n1d
-            if sn.n2_pct is not None:
-                n2 = sn.n2_pct / 100.0 * n2d
-            if sn.p3_psia is not None:
-                p3_psia = sn.p3_psia
-            if sn.t2_degR is not None:
-                t2 = sn.t2_degR
-            if sn.egt_degR is not None:
-                egt_degR = sn.egt_degR
-        alt_ft = pressure_altitude_ft(inp.flight.pamb_psia)      # once per step
-        n1c_dem = self.n1c_demand_pct(inp.command.lever, t2, inp.flight.pamb_psia, alt_ft)
-        e_n1, e_n2min, e_n1max, e_n2max, e_egt = self._errors(inp, t2, n1, n2, egt_degR,
-                                                              n1d, n2d, n1c_dem, alt_ft)
-        d1 = self.tau_n1_s * n1dot / n1d
-        d2 = self.tau_n2_s * n2dot / n2d
-        rth = math.sqrt(t2 / T_SL_DEGR)
+        n1_control_lost) without the trim (no N1 feedback). The kernel control_step."""
+        fl, c = inp.flight, inp.command
+        sn = TRUE_SENSED if inp.sensed is TRUE_SENSORS else sensed_vector(inp.sensed)
         fa = inp.faults
-        alternate = fa is not NO_FAULTS and fa.n1_control_lost
-        if alternate:                          # no N1 feedback: neither trim nor boost
-            trim = boost = 0.0
-        else:
-            # while the fan lags its demand the core is asked a little more (at most
-            # boost_max_pct): the fan's acceleration comes from the core's gas; none once N1 is
-            # there
-            boost = self.boost_per_n1 * e_n1
-            bm = self.boost_max_pct / 100.0
-            boost = bm if boost > bm else -bm if boost < -bm else boost
-        n2c_dem = self.line_n2c_pct(n1c_dem, inp.flight.mach)
-        e_gov = n2c_dem / 100.0 * rth - n2 / n2d + trim + boost
-        gov = self.k_n2_per_s * (e_gov - d2)
-        lim = min(self.k_n1_per_s * (e_n1max - d1), self.k_n2_per_s * (e_n2max - d2),
-                  self.k_egt_per_s * e_egt)
-        # the idle governor has its own lead: a deceleration's N2 rate arrives at idle with a
-        # weak core whose EGT follows its fuel steeply, and it must take the fuel up before N2
-        # crosses idle, not after (the chop's undershoot and EGT rebound)
-        idle = self.k_n2_per_s * (e_n2min - self.tau_idle_s * n2dot / n2d)
-        r = gov if gov < lim else lim
-        governing = gov <= lim and gov >= idle
-        if idle > r:
-            r = idle
-        ru_new = ru * math.exp(r * dt_s)       # exact for a constant request: rate-independent
-        n2c = 100.0 * n2 / n2d / rth
-        lo = rth * fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_decel)
-        hi = rth * fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_accel)
-        if ru_new < lo:
-            ru_new, governing = lo, False
-        elif ru_new > hi:
-            ru_new, governing = hi, False
-        wf = ru_new * p3_psia
-        if wf < self.wf_min_pph:
-            wf, governing = self.wf_min_pph, False
-        elif wf > self.wf_max_pph:
-            wf, governing = self.wf_max_pph, False
-        band = self.trim_band
-        lead = self.tau_trim_s * n1dot / n1d
-        if governing and not alternate and -band < e_gov < band and -band < lead < band:
-            # once the core is near its demand and the fan nearly steady, the fan's error, led
-            # by its rate (where it is heading), trims the N2 demand (a large one, a biased N1
-            # sensor or a dragging fan, in steps: the core follows, the fan follows the core);
-            # the fan's lag behind the core in a transient is not learned
-            trim += self.k_trim_per_s * (e_n1 - lead) * dt_s
-            m = self.trim_max_pct / 100.0
-            trim = m if trim > m else -m if trim < -m else trim
-        return wf, wf / p3_psia, trim
+        return control_step(self.packed, float(c.lever), bool(c.on_ground), bool(c.approach),
+                            float(fl.mach), float(fl.pamb_psia), float(fl.t2_degR), sn,
+                            fa is not NO_FAULTS and fa.n1_control_lost, float(dt_s), float(n1),
+                            float(n2), float(n1dot), float(n2dot), float(p3_psia),
+                            float(egt_degR), float(ru), float(trim), float(n1d), float(n2d))
 
     # ------------------------------------------------------------- steady state
     def steady_loops(self):
@@ -308,10 +418,7 @@ class TurbofanControl:
         """Deceleration and acceleration schedule values (Wf/P3) at this core speed: the
         schedules are in corrected ratio units Wf / (P3 sqrt(T2 / 518.67)), the form that keeps
         the burner's temperature rise in proportion to the inlet temperature (similarity)."""
-        rth = math.sqrt(inp.flight.t2_degR / T_SL_DEGR)
-        n2c = 100.0 * n2_rpm / n2d / rth
-        return (rth * fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_decel),
-                rth * fct(n2c, self.ru_n2c0_pct, self.ru_dn2c_pct, self.ru_accel))
+        return ru_limits(self.packed, float(inp.flight.t2_degR), float(n2_rpm), float(n2d))
 
     def steady_error(self, loop, inp, out, n1d, n2d) -> float:
         if loop in ("decel", "accel"):

@@ -26,13 +26,119 @@ limit an autothrottle cruises against (reported by `python -m plugin ratings`).
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+import numpy as np
 
 from ..config import Section
+from ..jit import kernel
 from ..units import T_SL_DEGR
 
 RATINGS = ("takeoff", "continuous", "climb", "cruise")
+TAKEOFF, CONTINUOUS, CLIMB, CRUISE = range(4)
+
+# the packed form the kernels read (pack_ratings): the lever and blend scalars, where each
+# schedule starts (from the array's start), then the schedules; a schedule is [number of
+# altitudes, the altitudes, then per altitude: row length, T2 (degR) ..., N1c (%) ...]
+R_FULL_ALT, R_MCT_ALT, R_LEVER_CLIMB, R_LEVER_CONT, R_LEVER_TO = range(5)
+R_SCHEDULES = 5
+R_HEAD = 9
+
+
+@kernel
+def _row(r, o, t2_degR):
+    """A schedule row at r[o] (its length, T2s, N1cs) at T2, held at its ends."""
+    n = int(r[o])
+    xs, ys = o + 1, o + 1 + n
+    if t2_degR <= r[xs]:
+        return r[ys]
+    if t2_degR >= r[xs + n - 1]:
+        return r[ys + n - 1]
+    i = 0
+    while r[xs + i + 1] <= t2_degR:
+        i += 1
+    return r[ys + i] + (t2_degR - r[xs + i]) / (r[xs + i + 1] - r[xs + i]) \
+        * (r[ys + i + 1] - r[ys + i])
+
+
+@kernel
+def schedule_at(r, k, t2_degR, alt_ft):
+    """Schedule k of the packed ratings r at T2 and pressure altitude: rows linear in TAT, held
+    at their ends, linear in altitude between them, held at the first and last."""
+    o = int(r[R_SCHEDULES + k])
+    na = int(r[o])
+    a = o + 1
+    row = a + na
+    if alt_ft <= r[a] or na == 1:
+        return _row(r, row, t2_degR)
+    j = na - 1
+    if alt_ft < r[a + na - 1]:
+        j = 0
+        while r[a + j + 1] <= alt_ft:
+            j += 1
+    for _ in range(j):
+        row += 1 + 2 * int(r[row])
+    if j == na - 1:
+        return _row(r, row, t2_degR)
+    f = (alt_ft - r[a + j]) / (r[a + j + 1] - r[a + j])
+    lo = _row(r, row, t2_degR)
+    return lo + f * (_row(r, row + 1 + 2 * int(r[row]), t2_degR) - lo)
+
+
+@kernel
+def rating_n1c_pct(r, k, t2_degR, alt_ft):
+    """Rating k's corrected N1 (% of design) at this TAT and pressure altitude; take-off is
+    blended into maximum continuous between full_alt_ft and mct_alt_ft."""
+    if k != TAKEOFF:
+        return schedule_at(r, k, t2_degR, alt_ft)
+    to = schedule_at(r, TAKEOFF, t2_degR, alt_ft)
+    if alt_ft <= r[R_FULL_ALT]:
+        return to
+    mct = schedule_at(r, CONTINUOUS, t2_degR, alt_ft)
+    if alt_ft >= r[R_MCT_ALT]:
+        return mct
+    f = (alt_ft - r[R_FULL_ALT]) / (r[R_MCT_ALT] - r[R_FULL_ALT])
+    return to + f * (mct - to)
+
+
+@kernel
+def lever_points(r, idle_n1c_pct, t2_degR, alt_ft):
+    """The lever's schedule here: levers and corrected N1 (%) of its five points, never
+    falling."""
+    to = rating_n1c_pct(r, TAKEOFF, t2_degR, alt_ft)
+    mct = min(rating_n1c_pct(r, CONTINUOUS, t2_degR, alt_ft), to)
+    clb = min(rating_n1c_pct(r, CLIMB, t2_degR, alt_ft), mct)
+    clb = max(clb, idle_n1c_pct)
+    return ((0.0, r[R_LEVER_CLIMB], r[R_LEVER_CONT], r[R_LEVER_TO], 1.0),
+            (idle_n1c_pct, clb, max(mct, clb), max(to, clb), max(to, clb)))
+
+
+@kernel
+def demand_n1c_pct(r, lever, idle_n1c_pct, t2_degR, alt_ft):
+    xs, ys = lever_points(r, idle_n1c_pct, t2_degR, alt_ft)
+    if lever <= 0.0:
+        return ys[0]
+    for i in range(4):
+        if lever <= xs[i + 1]:
+            return ys[i] + (lever - xs[i]) / (xs[i + 1] - xs[i]) * (ys[i + 1] - ys[i])
+    return ys[4]
+
+
+def _pack_schedule(sc: "Schedule") -> list[float]:
+    out = [float(len(sc.alt_ft))] + list(sc.alt_ft)
+    for xs, ys in zip(sc.t2_degR, sc.n1c_pct):
+        out += [float(len(xs))] + list(xs) + list(ys)
+    return out
+
+
+def pack_ratings(r: "Ratings") -> np.ndarray:
+    head = [r.full_alt_ft, r.mct_alt_ft, r.lever_climb, r.lever_continuous, r.lever_takeoff]
+    body: list[float] = []
+    starts = []
+    for name in RATINGS:
+        starts.append(float(R_HEAD + len(body)))
+        body += _pack_schedule(getattr(r, name))
+    return np.array(head + starts + body, dtype=np.float64)
 
 
 def _degC_to_degR(t_c: float) -> float:
@@ -45,25 +151,6 @@ class Schedule:
     alt_ft: tuple[float, ...]
     t2_degR: tuple[tuple[float, ...], ...]
     n1c_pct: tuple[tuple[float, ...], ...]
-
-    def at(self, t2_degR: float, alt_ft: float) -> float:
-        def row(k: int) -> float:
-            xs, ys = self.t2_degR[k], self.n1c_pct[k]
-            if t2_degR <= xs[0]:
-                return ys[0]
-            if t2_degR >= xs[-1]:
-                return ys[-1]
-            i = bisect_right(xs, t2_degR) - 1
-            return ys[i] + (t2_degR - xs[i]) / (xs[i + 1] - xs[i]) * (ys[i + 1] - ys[i])
-        a = self.alt_ft
-        if alt_ft <= a[0] or len(a) == 1:
-            return row(0)
-        if alt_ft >= a[-1]:
-            return row(len(a) - 1)
-        j = bisect_right(a, alt_ft) - 1
-        f = (alt_ft - a[j]) / (a[j + 1] - a[j])
-        lo = row(j)
-        return lo + f * (row(j + 1) - lo)
 
     def shifted(self, d_n1_pct: float, n1_scale: float) -> "Schedule":
         """The schedule d_n1_pct (the manufacturer's %N1) lower at every point."""
@@ -105,39 +192,24 @@ class Ratings:
     lever_climb: float                 # throttle_norm of each rating point
     lever_continuous: float
     lever_takeoff: float
+    packed: np.ndarray = field(default=None, compare=False, repr=False)   # derived: the kernels'
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "packed", pack_ratings(self))
 
     def n1c_pct(self, rating: str, t2_degR: float, alt_ft: float) -> float:
         """A rating's corrected N1 (% of design) at this TAT and pressure altitude."""
-        if rating == "takeoff":
-            to = self.takeoff.at(t2_degR, alt_ft)
-            if alt_ft <= self.full_alt_ft:
-                return to
-            mct = self.continuous.at(t2_degR, alt_ft)
-            if alt_ft >= self.mct_alt_ft:
-                return mct
-            f = (alt_ft - self.full_alt_ft) / (self.mct_alt_ft - self.full_alt_ft)
-            return to + f * (mct - to)
-        return getattr(self, rating).at(t2_degR, alt_ft)
+        return rating_n1c_pct(self.packed, RATINGS.index(rating), float(t2_degR), float(alt_ft))
 
     def lever_points(self, idle_n1c_pct: float, t2_degR: float, alt_ft: float):
         """(lever, corrected N1 %) pairs of the lever's schedule here, never falling."""
-        to = self.n1c_pct("takeoff", t2_degR, alt_ft)
-        mct = min(self.n1c_pct("continuous", t2_degR, alt_ft), to)
-        clb = min(self.n1c_pct("climb", t2_degR, alt_ft), mct)
-        clb = max(clb, idle_n1c_pct)
-        return ((0.0, idle_n1c_pct), (self.lever_climb, clb),
-                (self.lever_continuous, max(mct, clb)), (self.lever_takeoff, max(to, clb)),
-                (1.0, max(to, clb)))
+        xs, ys = lever_points(self.packed, float(idle_n1c_pct), float(t2_degR), float(alt_ft))
+        return tuple(zip(xs, ys))
 
     def demand_n1c_pct(self, lever: float, idle_n1c_pct: float, t2_degR: float,
                        alt_ft: float) -> float:
-        pts = self.lever_points(idle_n1c_pct, t2_degR, alt_ft)
-        if lever <= 0.0:
-            return pts[0][1]
-        for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
-            if lever <= x1:
-                return y0 + (lever - x0) / (x1 - x0) * (y1 - y0)
-        return pts[-1][1]
+        return demand_n1c_pct(self.packed, float(lever), float(idle_n1c_pct), float(t2_degR),
+                              float(alt_ft))
 
 
 def load_ratings(s: Section) -> Ratings:

@@ -5,6 +5,21 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..config import Section, load, num
+from ..jit import kernel
+
+
+@kernel
+def burner_k(dt_per_far, dt_far_curvature, pressure_loss_coeff, soak_h_gain, soak_gas_drop,
+             w36_lbm_s, wf_lbm_s, t3_degR, p3_psia, tm_metal_degR, loss_scale, eff):
+    """Burner.evaluate with its data as scalars: (T4, P4, W4, FAR4, QPC)."""
+    far = wf_lbm_s / w36_lbm_s
+    t4a = t3_degR + dt_per_far * far * (1.0 - dt_far_curvature * far) * eff
+    p4 = p3_psia - pressure_loss_coeff * loss_scale * w36_lbm_s * w36_lbm_s * t3_degR / p3_psia
+    # heat soak: metal at TMPC exchanges with the mean gas temperature (Eq. 3)
+    dm = 0.5 * (t3_degR + t4a) - tm_metal_degR
+    qpc = w36_lbm_s * dm * soak_h_gain
+    t4 = t4a - dm * soak_gas_drop
+    return t4, p4, w36_lbm_s + wf_lbm_s, far, qpc
 
 
 @dataclass(frozen=True, slots=True)
@@ -27,12 +42,6 @@ class Burner:
         loss_scale divides the W^2 loss coefficient (1/k^2 for an engine scaled by flow k); eff
         scales the combustion temperature rise (the burner's health, 1 when new).
         """
-        far = wf_lbm_s / w36_lbm_s
-        t4a = t3_degR + self.dt_per_far_degR * far * (1.0 - self.dt_far_curvature * far) * eff
-        p4 = p3_psia - self.pressure_loss_coeff * loss_scale * w36_lbm_s * w36_lbm_s \
-            * t3_degR / p3_psia
-        # heat soak: metal at TMPC exchanges with the mean gas temperature (Eq. 3)
-        dm = 0.5 * (t3_degR + t4a) - tm_metal_degR
-        qpc = w36_lbm_s * dm * self.soak_h_gain
-        t4 = t4a - dm * self.soak_gas_drop
-        return t4, p4, w36_lbm_s + wf_lbm_s, far, qpc
+        return burner_k(self.dt_per_far_degR, self.dt_far_curvature, self.pressure_loss_coeff,
+                        self.soak_h_gain, self.soak_gas_drop, w36_lbm_s, wf_lbm_s, t3_degR,
+                        p3_psia, tm_metal_degR, loss_scale, eff)

@@ -29,6 +29,7 @@ from ..interfaces import NO_FAULTS, EngineInputs, engine_inputs, with_lever
 from ..tables import fct
 from ..units import (BTU_S_PER_HP, G_LBM_FT_PER_LBF_S2, J_FT_LBF_PER_BTU, P_SL_PSIA, S_PER_H,
                      T_SL_DEGR, degC_to_degR)
+from .gas import STATION_EXIT
 from .phases import FULL, LOW, RUNNING, PhaseLimits, transitions
 from .subidle import (BurnerChar, CompressorChar, NozzleChar, SubIdleModel, SubIdleParams,
                       TurbineChar, RAD_S_PER_RPM, starter_power_btu_s)
@@ -562,7 +563,7 @@ class GexxAdapter:
         w41 = w4 + c1 * w2
         far41 = wf / (w41 - wf)
         h41 = gas.h_products(o.t41_degR, far41)
-        t5p = gas.t_products(h41 - o.pw_turbine_btu_s / w41, far41, gas.t_from_hj_turbine_exit)
+        t5p = gas.t_products(h41 - o.pw_turbine_btu_s / w41, far41, STATION_EXIT)
         cp_t = o.pw_turbine_btu_s / (w41 * (o.t41_degR - t5p))
         hpc = CompressorChar.anchored(w2, n, p2, t2, p3, t3, o.pw_compressor_btu_s,
                                       data.hpc.euler_slope, data.hpc.loss_curvature)
@@ -670,7 +671,7 @@ class GexxAdapter:
             lever=inp.command.lever, phase=phase, n_rpm=n2,
             n_pct=100.0 * n2 / p.design_speed_rpm, ndot_rpm_s=n2dot, pnrm_pct=pnrm,
             p3q2=r.p3 / inp.flight.p2_psia, wf_pph=wf_pph,
-            a8_in2=eng.anchor["a8_in2"], vsv_deg=p.compressor.vsv.nominal_deg(pnrm),
+            a8_in2=eng.anchor["a8_in2"], vsv_deg=p.compressor.nominal_vsv_deg(pnrm),
             w2_lbm_s=r.w2, p3_psia=r.p3, t3_degR=r.t3, t4_degR=r.t4, t41_degR=r.t41,
             p5_psia=r.p5, t5_degR=r.t5, w5_lbm_s=r.w_core, p7_psia=r.p7, t7_degR=r.t5,
             w7_lbm_s=r.w_core, bleed_lbm_s=inp.loads.bleed_frac * r.w2, pw_turbine_btu_s=r.pw_hpt,
@@ -728,7 +729,7 @@ class TurbofanAdapter:
         t3, p3, w31, wf = g("t3"), g("p3"), g("w31"), g("wf")
         w4, w41, wc1, wc2 = g("w4"), g("w41"), g("wc1"), g("wc2")
         far41 = g("far41")
-        t45p_full = gas.t_products(g("h41") - g("dh_h"), far41, gas.t_from_hj_turbine_exit)
+        t45p_full = gas.t_products(g("h41") - g("dh_h"), far41, STATION_EXIT)
         cp_h = g("dh_h") / (g("t41") - t45p_full)
         t4 = g("t4")
         t41 = (w4 * cp_h * t4 + wc1 * cp_c * t3) / (w4 * cp_h + wc1 * cp_c)

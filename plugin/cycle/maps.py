@@ -7,10 +7,42 @@ Off design the map is read at the scaled coordinates and its outputs scaled back
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 
+import numpy as np
+
+from ..jit import kernel
+from . import compressor as cm
+from . import turbine as tm
 from .compressor import CompressorMap
 from .turbine import TurbineMap
+
+
+@kernel
+def compressor_evaluate(c, gh, n_rel_pct, vsv_offset_deg, rni):
+    """ScaledCompressor.evaluate on the packed scaled map c: pressure ratio, corrected flow,
+    efficiency."""
+    vsv = cm.vsv_nominal_deg(c, n_rel_pct) + vsv_offset_deg
+    _, wrb, _, ti, ta = cm.map_evaluate(c, gh, n_rel_pct, vsv, rni, 1.0, 1.0)
+    return (1.0 + ti * c[cm.C_S_TAU]) ** 3.5, wrb * c[cm.C_S_FLOW], ti / ta * c[cm.C_S_EFF]
+
+
+@kernel
+def turbine_evaluate(c, pr, n_rpm, t_degR, hl_guess, idx, bisect):
+    """ScaledTurbine.evaluate on the packed scaled map c: flow function, efficiency, the new
+    loss, indices and off_map."""
+    t_map = t_degR * c[tm.T_S_TEMP]
+    xn_map = n_rpm * c[tm.T_S_SPEED] * math.sqrt(c[tm.T_S_TEMP])
+    # the scalar acts on the ideal temperature-drop ratio (gamma 4/3), keeping the map's loading
+    # coefficient, as the compressor's acts on the ideal temperature-rise ratio
+    pr_map = (1.0 - (1.0 - pr ** -0.25) * c[tm.T_S_PR]) ** -4.0
+    if bisect:
+        idx = tm.map_initial_indices(c, pr_map, xn_map, t_map, hl_guess)
+    wrb, hrm, hl_new, _, idx, off_map, h_ideal = tm.map_evaluate(c, pr_map, xn_map, t_map,
+                                                                 hl_guess, idx)
+    eff = hrm / h_ideal * c[tm.T_S_EFF] if h_ideal > 0.0 else 0.0
+    return wrb * c[tm.T_S_FLOW], eff, hl_new, idx, off_map
 
 
 @dataclass(frozen=True, slots=True)
@@ -30,11 +62,18 @@ class ScaledCompressor:
     s_tau: float
     s_flow: float
     s_eff: float
+    packed: np.ndarray = field(default=None, compare=False, repr=False)   # derived
+
+    def __post_init__(self) -> None:
+        a = self.cmap.packed.copy()
+        a[[cm.C_GH_DESIGN, cm.C_S_TAU, cm.C_S_FLOW, cm.C_S_EFF]] = (self.gh_design, self.s_tau,
+                                                                   self.s_flow, self.s_eff)
+        object.__setattr__(self, "packed", a)
 
     @staticmethod
     def design(cmap: CompressorMap, gh_design: float, pr: float, wc_lbm_s: float, eff: float,
                rni: float) -> "ScaledCompressor":
-        _, wrb, _, ti, ta = cmap.evaluate(gh_design, 100.0, cmap.vsv.nominal_deg(100.0), rni,
+        _, wrb, _, ti, ta = cmap.evaluate(gh_design, 100.0, cmap.nominal_vsv_deg(100.0), rni,
                                           1.0, 1.0)
         return ScaledCompressor(cmap, gh_design, (pr ** (1.0 / 3.5) - 1.0) / ti, wc_lbm_s / wrb,
                                 eff / (ti / ta))
@@ -42,9 +81,8 @@ class ScaledCompressor:
     def evaluate(self, gh: float, n_rel_pct: float, vsv_offset_deg: float,
                  rni: float) -> tuple[float, float, float]:
         """vsv_offset_deg: stator angle off the map's nominal schedule (0 on schedule)."""
-        vsv = self.cmap.vsv.nominal_deg(n_rel_pct) + vsv_offset_deg
-        _, wrb, _, ti, ta = self.cmap.evaluate(gh, n_rel_pct, vsv, rni, 1.0, 1.0)
-        return (1.0 + ti * self.s_tau) ** 3.5, wrb * self.s_flow, ti / ta * self.s_eff
+        return compressor_evaluate(self.packed, float(gh), float(n_rel_pct),
+                                   float(vsv_offset_deg), float(rni))
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,6 +99,13 @@ class ScaledTurbine:
     s_temp: float        # map T per component T (the map's ideal-work temperature correction)
     s_flow: float
     s_eff: float
+    packed: np.ndarray = field(default=None, compare=False, repr=False)   # derived
+
+    def __post_init__(self) -> None:
+        a = self.tmap.packed.copy()
+        a[[tm.T_S_PR, tm.T_S_SPEED, tm.T_S_TEMP, tm.T_S_FLOW, tm.T_S_EFF]] = (
+            self.s_pr, self.s_speed, self.s_temp, self.s_flow, self.s_eff)
+        object.__setattr__(self, "packed", a)
 
     @staticmethod
     def map_point(tmap: TurbineMap, pr: float, xnr: float, t_degR: float):
@@ -85,14 +130,5 @@ class ScaledTurbine:
 
     def evaluate(self, pr: float, n_rpm: float, t_degR: float, hl_guess: float, idx,
                  bisect: bool = False):
-        t_map = t_degR * self.s_temp
-        xn_map = n_rpm * self.s_speed * self.s_temp ** 0.5      # map N/sqrt(T) = s_speed * N/sqrt(T)
-        # the scalar acts on the ideal temperature-drop ratio (gamma 4/3), keeping the map's loading
-        # coefficient, as the compressor's acts on the ideal temperature-rise ratio
-        pr_map = (1.0 - (1.0 - pr ** -0.25) * self.s_pr) ** -4.0
-        if bisect:
-            idx = self.tmap.initial_indices(pr_map, xn_map, t_map, hl_guess)
-        wrb, hrm, hl_new, _, idx, off_map, h_ideal = self.tmap.evaluate(
-            pr_map, xn_map, t_map, hl_guess, idx)
-        eff = hrm / h_ideal * self.s_eff if h_ideal > 0.0 else 0.0
-        return wrb * self.s_flow, eff, hl_new, idx, off_map
+        return turbine_evaluate(self.packed, float(pr), float(n_rpm), float(t_degR),
+                                float(hl_guess), tuple(idx), bisect)

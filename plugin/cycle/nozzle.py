@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 from ..config import Section, load, num
+from ..jit import kernel
 from ..units import G_LBM_FT_PER_LBF_S2, IN2_PER_FT2, R_AIR_FT_LBF_PER_LBM_DEGR
 
 
@@ -52,6 +53,7 @@ class Nozzle:
         return convergent_gross_thrust(w7, t7, p7, gamma, pamb, self.thrust_coeff)
 
 
+@kernel
 def convergent_gross_thrust(w: float, t: float, p: float, gamma: float, pamb: float,
                             thrust_coeff: float) -> float:
     """Gross thrust (lbf) of a convergent nozzle passing w (lbm/s) at total t (degR), p (psia):
@@ -76,6 +78,7 @@ def convergent_gross_thrust(w: float, t: float, p: float, gamma: float, pamb: fl
     return thrust_coeff * fg
 
 
+@kernel
 def convergent_flow(p: float, t: float, area_in2: float, pamb: float, gamma: float) -> float:
     """Ideal mass flow (lbm/s) through a convergent throat of area_in2 from total p, t to pamb."""
     gm1 = gamma - 1.0

@@ -21,36 +21,26 @@ ignores them). Flame and regime are the full-range wrapper's (fullrange.py, phas
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
 from ..control.fadec import TurbofanControl
-from ..interfaces import (NEW, NO_FAULTS, Capabilities, EngineInputs, Health, Loads,
-                          engine_inputs, limit)
-from ..units import (BTU_S_PER_HP, G_LBM_FT_PER_LBF_S2, J_FT_LBF_PER_BTU, P_SL_PSIA,
-                     RPM_DOT_PER_BTU_S, S_PER_H, T_SL_DEGR)
+from ..control.fadec import TRUE_SENSED, sensed_vector
+from ..interfaces import (NEW, NO_FAULTS, TRUE_SENSORS, Capabilities, EngineInputs, Health,
+                          Loads, engine_inputs, limit)
+from ..units import P_SL_PSIA, T_SL_DEGR
 from .gas import GasModel
 from .maps import ScaledCompressor, ScaledTurbine
-from .nozzle import convergent_flow, convergent_gross_thrust
+from . import turbofan_kernel as K
 from .solver import OFF_MAP, newton
-from .thermo import compress, expand_ideal
 
-N_BAL = 6   # continuity balances
-BTU_S_PER_LBF_FT_RPM = 2.0 * math.pi / 60.0 / J_FT_LBF_PER_BTU   # torque x speed -> power
+N_BAL = K.N_BAL   # continuity balances
 MIN_SPEED_RPM = 1.0         # a spool dragged to a stop is held here (the wrapper hands it down)
+_NEW_HEALTH = np.ones(13)
 
 
-def _loss(dp_design: float, q_design: float, w: float, t: float, p_in: float) -> float:
-    """A duct's pressure loss dP/P at corrected flow W sqrt(T) / P: its design value times the
-    flow ratio squared, at most MAX_DUCT_LOSS (a trial point far off design)."""
-    r = w * math.sqrt(t) / (p_in * q_design)
-    f = dp_design * r * r
-    return f if f < MAX_DUCT_LOSS else MAX_DUCT_LOSS
-
-
-MAX_DUCT_LOSS = 0.3
 # a steady state of the running engine lies at or above its idle (the EEC's idle governor); below
 # this fraction of the idle N2 a root of the balance is off its domain (the low-speed model's,
 # which the full-range wrapper hands down to at 0.9 of idle)
@@ -58,12 +48,24 @@ STEADY_N2_MIN_FRAC_OF_IDLE = 0.8
 
 
 def _inverse(jac: np.ndarray) -> np.ndarray:
-    """Inverse of the balance Jacobian; its pseudo-inverse where a map is read on a clamped (flat)
-    stretch and one independent has lost its influence."""
-    try:
-        return np.linalg.inv(jac)
-    except np.linalg.LinAlgError:
-        return np.linalg.pinv(jac)
+    """Inverse of the balance Jacobian (the kernels' own elimination); its pseudo-inverse where a
+    map is read on a clamped (flat) stretch and one independent has lost its influence."""
+    jac = np.ascontiguousarray(jac, dtype=np.float64)
+    out = np.empty_like(jac)
+    if K.invert(jac, out) and np.all(np.isfinite(out)):
+        return out
+    return np.linalg.pinv(jac)
+
+
+def _inputs(inp: EngineInputs) -> np.ndarray:
+    """The inputs vector of the kernels (turbofan_kernel.I_*)."""
+    fl, ld, fa = inp.flight, inp.loads, inp.faults
+    return np.array((fl.p2_psia, fl.t2_degR, fl.pamb_psia, fl.v0_ft_s, ld.bleed_frac,
+                     ld.offtake_hp, fa.lp_drag_lbf_ft, fa.hp_drag_lbf_ft), dtype=np.float64)
+
+
+def _health(h: Health) -> np.ndarray:
+    return _NEW_HEALTH if h is NEW else np.array(h, dtype=np.float64)
 
 
 @dataclass(frozen=True, slots=True)
@@ -134,6 +136,10 @@ class TurbofanParams:
     # times (corrected flow / design)^2 (a duct's loss goes as its dynamic head); () keeps the
     # design fractions at every flow
     duct_q_design: tuple[float, ...] = ()
+    packed: np.ndarray = field(default=None, compare=False, repr=False)   # derived: the kernels'
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "packed", K.pack_turbofan(self))
 
 
 class SpeedCorrection(NamedTuple):
@@ -141,24 +147,10 @@ class SpeedCorrection(NamedTuple):
     spool's corrected speed (% of design, at the engine-face temperature): a smooth step (cubic,
     level at each knot, so the balance's Jacobian has no jump) between the knots, the first
     knot's values below it, 1 at and above the last knot (the design region, where the maps are
-    as scaled)."""
+    as scaled). Read by the kernel turbofan_kernel.speed_correction."""
     speed_pct: tuple[float, ...]
     flow: tuple[float, ...]
     eff: tuple[float, ...]
-
-    def at(self, n_pct: float) -> tuple[float, float]:
-        xs = self.speed_pct
-        if n_pct >= xs[-1]:
-            return 1.0, 1.0
-        if n_pct <= xs[0]:
-            return self.flow[0], self.eff[0]
-        i = 0
-        while xs[i + 1] < n_pct:
-            i += 1
-        f = (n_pct - xs[i]) / (xs[i + 1] - xs[i])
-        f = f * f * (3.0 - 2.0 * f)
-        return (self.flow[i] + f * (self.flow[i + 1] - self.flow[i]),
-                self.eff[i] + f * (self.eff[i + 1] - self.eff[i]))
 
 
 NO_CORRECTION = SpeedCorrection((0.0,), (1.0,), (1.0,))
@@ -174,8 +166,10 @@ class LowSpeedMaps(NamedTuple):
 
 
 class TurbofanState(NamedTuple):
-    """State at the end of a step. x: balance independents carried to the next step (already
-    corrected by the last pass's Newton step); jac, jinv: the carried Jacobian and its inverse."""
+    """State at the end of a step. w: the balance's carried arrays in one buffer (the kernels'
+    W_* layout): x, the independents carried to the next step (already corrected by the last
+    pass's Newton step), jac and jinv, the carried Jacobian and its inverse (the properties
+    x, jac, jinv are views of it; make one with balance_buffer)."""
     n1_rpm: float
     n2_rpm: float
     n1dot_rpm_s: float
@@ -186,9 +180,7 @@ class TurbofanState(NamedTuple):
     hl_lpt: float
     idx_hpt: tuple
     idx_lpt: tuple
-    x: tuple
-    jac: np.ndarray
-    jinv: np.ndarray
+    w: np.ndarray
     wf_pph: float               # fuel flow command in force
     ctrl_ru: float              # control: fuel-flow ratio units Wf/P3 (pph/psia)
     p3_psia: float              # last evaluation's measurements the control reads
@@ -196,6 +188,27 @@ class TurbofanState(NamedTuple):
     last_out: object = None     # outputs of the last evaluation: held if a step fails
     ctrl_elapsed_s: float = 0.0 # time since the EEC last ran
     ctrl_trim: float = 0.0      # control: the N2 demand's trim (fraction of design N2)
+
+    @property
+    def x(self) -> np.ndarray:
+        return self.w[K.W_X:K.W_X + N_BAL]
+
+    @property
+    def jac(self) -> np.ndarray:
+        return self.w[K.W_JAC:K.W_JAC + N_BAL * N_BAL].reshape(N_BAL, N_BAL)
+
+    @property
+    def jinv(self) -> np.ndarray:
+        return self.w[K.W_JINV:K.W_JINV + N_BAL * N_BAL].reshape(N_BAL, N_BAL)
+
+
+def balance_buffer(x, jac, jinv) -> np.ndarray:
+    """A state's w from the independents, the Jacobian and its inverse."""
+    w = np.zeros(K.N_W)
+    w[K.W_X:K.W_X + N_BAL] = x
+    w[K.W_JAC:K.W_JAC + N_BAL * N_BAL] = np.asarray(jac, dtype=np.float64).ravel()
+    w[K.W_JINV:K.W_JINV + N_BAL * N_BAL] = np.asarray(jinv, dtype=np.float64).ravel()
+    return w
 
 
 class TurbofanOutputs(NamedTuple):
@@ -262,6 +275,16 @@ class TurbofanOutputs(NamedTuple):
     def w_core_lbm_s(self) -> float:
         """The core's inlet flow (W21)."""
         return self.w2_lbm_s / (1.0 + self.bpr) if self.bpr == self.bpr else 0.0
+
+
+# the outputs' numeric fields in the station vector, in TurbofanOutputs' order (n1 .. residual
+# max), then off_map and the energy error
+_OUT_IDX = np.array([K.V_N1, K.V_N2, K.V_N1_REL, K.V_N2_REL, K.V_N1DOT, K.V_N2DOT, K.V_WF_PPH,
+                     K.V_W2, K.V_BPR, K.V_OPR, K.V_P3, K.V_T3, K.V_T4, K.V_T41, K.V_T45, K.V_T5,
+                     K.V_P5, K.V_F_CORE, K.V_F_BYP, K.V_THRUST, K.V_RAM_DRAG, K.V_BLEED, K.V_W7,
+                     K.V_W17, K.V_PW_FAN, K.V_PW_BOOST, K.V_PW_HPC, K.V_PW_HPT, K.V_PW_LPT,
+                     K.V_OFFTAKE, K.V_PAR_LP, K.V_PAR_HP, K.V_PR_F, K.V_PR_C, K.V_PR_H, K.V_PR_L,
+                     K.V_RESIDUAL, K.V_OFF_MAP, K.V_ENERGY])
 
 
 class _Eval(NamedTuple):
@@ -334,188 +357,42 @@ class TurbofanEngine:
                  hl_l: float, idx_h, idx_l, inp: EngineInputs, steady: bool = False,
                  stations: dict | None = None) -> _Eval:
         """The cycle at balance independents x, speeds, fuel flow and lagged quantities: the six
-        continuity errors, derivatives, next lagged values and the outputs. steady: heat soak off
-        (metal at the mean gas temperature), turbine curves bisected, not stepped. stations: a
-        dict that receives every station value (for the low-speed model's anchor)."""
-        p = self.p
-        gas = p.gas
-        gh_f, bpr, gh_b, gh_c, pr_h, pr_l = x
-        fl = inp.flight
-        p2, t2, pamb = fl.p2_psia, fl.t2_degR, fl.pamb_psia
-        hl = inp.health
-        if hl is NEW:
-            fan_e = fan_w = bst_e = bst_w = hpc_e = hpc_w = hpt_e = hpt_w = lpt_e = lpt_w = \
-                burn_e = core_a = byp_a = 1.0
-        else:
-            fan_e, fan_w, bst_e, bst_w, hpc_e, hpc_w = (hl.fan_eff, hl.fan_flow, hl.booster_eff,
-                                                        hl.booster_flow, hl.hpc_eff, hl.hpc_flow)
-            hpt_e, hpt_w, lpt_e, lpt_w = hl.hpt_eff, hl.hpt_flow, hl.lpt_eff, hl.lpt_flow
-            burn_e, core_a, byp_a = hl.burner_eff, hl.core_nozzle_area, hl.bypass_nozzle_area
-        off_map = False
-        # fan
-        th2 = t2 / T_SL_DEGR
-        rni = p2 * (t2 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t2 * t2)
-        n1_rel = 100.0 * n1 / p.n1_design_rpm
-        lsm = p.low_speed_maps
-        if lsm is not None:              # the maps' low-speed corrections (engine.toml)
-            sq = math.sqrt(th2)
-            n1c, n2c = n1_rel / sq, 100.0 * n2 / p.n2_design_rpm / sq
-            w, e = lsm.fan.at(n1c)
-            fan_w, fan_e = fan_w * w, fan_e * e
-            w, e = lsm.booster.at(n1c)
-            bst_w, bst_e = bst_w * w, bst_e * e
-            w, e = lsm.hpc.at(n2c)
-            hpc_w, hpc_e = hpc_w * w, hpc_e * e
-            w, e = lsm.hpt.at(n2c)
-            hpt_w, hpt_e = hpt_w * w, hpt_e * e
-            w, e = lsm.lpt.at(n1c)
-            lpt_w, lpt_e = lpt_w * w, lpt_e * e
-        pr_f, wc_f, eff_f = p.fan.evaluate(gh_f, n1_rel / math.sqrt(th2), 0.0, rni)
-        wc_f *= fan_w
-        eff_f *= fan_e
-        w2 = wc_f * (p2 / P_SL_PSIA) / math.sqrt(th2)
-        w13 = w2 * bpr / (1.0 + bpr)
-        w21 = w2 - w13
-        h2 = gas.h_air(t2)
-        t13, h13, dh_fan = compress(gas, t2, h2, pr_f, eff_f)
-        pr_21 = 1.0 + (pr_f - 1.0) * p.fan_core_pr_ratio
-        t21, h21, dh_hub = compress(gas, t2, h2, pr_21, eff_f)
-        p13 = p2 * pr_f
-        qd = p.duct_q_design
-        p21 = p2 * pr_21
-        p24 = p21 * (1.0 - (p.fan_hub_duct_dp if not qd else
-                            _loss(p.fan_hub_duct_dp, qd[0], w21, t21, p21)))
-        pw_fan = w13 * dh_fan + w21 * dh_hub
-        # booster
-        nb = n1_rel * math.sqrt(p.t21_design_degR / t21)
-        rni = p24 * (t21 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t21 * t21)
-        pr_b, wc_b, eff_b = p.booster.evaluate(gh_b, nb, 0.0, rni)
-        wc_b *= bst_w
-        eff_b *= bst_e
-        e_boost = (wc_b * (p24 / P_SL_PSIA) / math.sqrt(t21 / T_SL_DEGR) - w21) / p.w21_design
-        t25, h25, dh_b = compress(gas, t21, h21, pr_b, eff_b)
-        pw_boost = w21 * dh_b
-        p25 = p24 * pr_b
-        p26 = p25 * (1.0 - (p.booster_duct_dp if not qd else
-                            _loss(p.booster_duct_dp, qd[1], w21, t25, p25)))
-        # HPC (stators on their nominal schedule)
-        n2_rel = 100.0 * n2 / p.n2_design_rpm
-        nc = n2_rel * math.sqrt(p.t25_design_degR / t25)
-        rni = p26 * (t25 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t25 * t25)
-        pr_c, wc_c, eff_c = p.hpc.evaluate(gh_c, nc, 0.0, rni)
-        wc_c *= hpc_w
-        eff_c *= hpc_e
-        e_hpc = (wc_c * (p26 / P_SL_PSIA) / math.sqrt(t25 / T_SL_DEGR) - w21) / p.w21_design
-        t3, h3, dh_c = compress(gas, t25, h25, pr_c, eff_c)
-        p3 = p26 * pr_c
-        pw_hpc = w21 * dh_c
-        # air system and burner with heat soak (Eq. 3)
-        w3 = w21
-        bleed = inp.loads.bleed_frac * w3
-        wc1 = p.hpt_cooling_frac * w3
-        wc2 = p.lpt_cooling_frac * w3
-        w31 = w3 - bleed - wc1 - wc2
-        wf = wf_pph / S_PER_H
-        w4 = w31 + wf
-        far4 = wf / w31
-        eta_b = p.combustion_eff * burn_e
-        h4a = (w31 * h3 + wf * eta_b * p.fuel_lhv_btu_lbm) / w4
-        t4a = gas.t_products(h4a, far4, gas.t_from_hj_turbine_inlet)
-        t_mean = 0.5 * (t3 + t4a)
-        qpc = 0.0 if steady else p.soak_h_gain * w31 * (t_mean - tm)
-        h4 = h4a - qpc / w4
-        t4 = t4a if steady else gas.t_products(h4, far4, gas.t_from_hj_turbine_inlet)
-        p4 = p3 * (1.0 - (p.burner_dp if not qd else _loss(p.burner_dp, qd[2], w31, t3, p3)))
-        # HPT
-        w41 = w4 + wc1
-        h41 = (w4 * h4 + wc1 * h3) / w41
-        far41 = wf / (w41 - wf)
-        t41 = gas.t_products(h41, far41, gas.t_from_hj_turbine_inlet)
-        ff_h, eff_h, hl_h_new, idx_h, om = p.hpt.evaluate(pr_h, n2, t41, hl_h, idx_h, steady)
-        ff_h *= hpt_w
-        eff_h *= hpt_e
-        off_map = off_map or om
-        e_hpt = (ff_h - w41 * math.sqrt(t41) / p4) / p.ff_hpt_design
-        dh_h = eff_h * expand_ideal(gas, h41, t41, far41, pr_h)
-        pw_hpt = w41 * dh_h
-        # LPT cooling mixes at LPT inlet: EGT station
-        w45 = w41 + wc2
-        h45 = (w41 * (h41 - dh_h) + wc2 * h3) / w45
-        far45 = wf / (w45 - wf)
-        t45 = gas.t_products(h45, far45, gas.t_from_hj_turbine_exit)
-        p45 = p4 / pr_h
-        p48 = p45 * (1.0 - (p.hpt_lpt_duct_dp if not qd else
-                            _loss(p.hpt_lpt_duct_dp, qd[3], w45, t45, p45)))
-        ff_l, eff_l, hl_l_new, idx_l, om = p.lpt.evaluate(pr_l, n1, t45, hl_l, idx_l, steady)
-        ff_l *= lpt_w
-        eff_l *= lpt_e
-        off_map = off_map or om
-        e_lpt = (ff_l - w45 * math.sqrt(t45) / p48) / p.ff_lpt_design
-        dh_l = eff_l * expand_ideal(gas, h45, t45, far45, pr_l)
-        pw_lpt = w45 * dh_l
-        h5 = h45 - dh_l
-        t5 = gas.t_products(h5, far45, gas.t_from_hj_turbine_exit)
-        p5 = p48 / pr_l
-        # nozzles
-        p7 = p5 * (1.0 - (p.core_exhaust_dp if not qd else
-                          _loss(p.core_exhaust_dp, qd[4], w45, t5, p5)))
-        g7 = gas.gamma_of_h(h5)
-        w7 = p.core_area_in2 * core_a * convergent_flow(p7, t5, 1.0, pamb, g7)
-        e_core = (w7 - w45) / p.w45_design
-        p17 = p13 * (1.0 - (p.bypass_duct_dp if not qd else
-                            _loss(p.bypass_duct_dp, qd[5], w13, t13, p13)))
-        g17 = gas.gamma_of_h(h13)
-        w17 = p.bypass_area_in2 * byp_a * convergent_flow(p17, t13, 1.0, pamb,
-                                                                           g17)
-        e_byp = (w17 - w13) / p.w13_design
-        # thrust: gross of each stream less its own ram drag
-        v0 = fl.v0_ft_s
-        fg_core = convergent_gross_thrust(w45, t5, p7, g7, pamb, p.core_thrust_coeff)
-        fg_byp = convergent_gross_thrust(w13, t13, p17, g17, pamb, p.bypass_thrust_coeff)
-        f_core = fg_core - w21 * v0 / G_LBM_FT_PER_LBF_S2
-        f_byp = fg_byp - w13 * v0 / G_LBM_FT_PER_LBF_S2
-        # shafts (Eq. 2)
-        par_lp = p.lp_parasitic_btu_s * (n1 / p.n1_design_rpm) ** 2
-        par_hp = p.hp_parasitic_btu_s * (n2 / p.n2_design_rpm) ** 2
-        fa = inp.faults
-        if fa is not NO_FAULTS:          # a malfunction's drag torque on either shaft
-            par_lp += fa.lp_drag_lbf_ft * n1 * BTU_S_PER_LBF_FT_RPM
-            par_hp += fa.hp_drag_lbf_ft * n2 * BTU_S_PER_LBF_FT_RPM
-        offtake = inp.loads.offtake_hp * BTU_S_PER_HP
-        n1dot = RPM_DOT_PER_BTU_S * (pw_lpt - pw_fan - pw_boost - par_lp) / (
-            p.lp_inertia_slug_ft2 * n1)
-        n2dot = RPM_DOT_PER_BTU_S * (pw_hpt - pw_hpc - offtake - par_hp) / (
-            p.hp_inertia_slug_ft2 * n2)
-        err = (e_boost, e_hpc, e_hpt, e_lpt, e_core, e_byp)
-        # energy audit of the whole evaluation: what enters (air enthalpy, fuel heat released)
-        # against what leaves (exhaust and bleed enthalpy, heat to metal, shaft losses and
-        # offtake) and what the spools store (their power imbalance)
-        e_in = w2 * h2 + wf * eta_b * p.fuel_lhv_btu_lbm
-        e_out = (w45 * h5 + w13 * h13 + bleed * h3 + qpc + par_lp + par_hp + offtake
-                 + (pw_lpt - pw_fan - pw_boost - par_lp) + (pw_hpt - pw_hpc - offtake - par_hp))
-        energy_error = (e_in - e_out) / (wf * eta_b * p.fuel_lhv_btu_lbm)
-        out = TurbofanOutputs(
-            inp.command.lever, "run", n1, n2, n1_rel, n2_rel, n1dot, n2dot, wf_pph, w2, bpr,
-            p3 / p2, p3, t3, t4, t41, t45, t5, p5, f_core, f_byp, f_core + f_byp,
-            w2 * v0 / G_LBM_FT_PER_LBF_S2, bleed, w7, w17, pw_fan, pw_boost, pw_hpc, pw_hpt,
-            pw_lpt, offtake, par_lp, par_hp, pr_f, pr_c, pr_h, pr_l,
-            max(abs(e) for e in err), 0, off_map, energy_error)
+        continuity errors, derivatives, next lagged values and the outputs (the kernel
+        turbofan_kernel.cycle). steady: heat soak off (metal at the mean gas temperature), turbine
+        curves bisected, not stepped. stations: a dict that receives every station value (for the
+        low-speed model's anchor). A point off the maps raises ValueError."""
+        v = np.empty(K.N_STATIONS)
+        r = K.cycle(self.p.packed, np.array(x, dtype=np.float64), float(n1), float(n2),
+                    float(wf_pph), float(tm), float(hl_h), float(hl_l), tuple(idx_h),
+                    tuple(idx_l), _inputs(inp), _health(inp.health), bool(steady), v)
+        return self._eval(v, r, inp, stations)
+
+    def _eval(self, v, r, inp, stations=None) -> _Eval:
+        if not np.all(np.isfinite(v[:N_BAL])):
+            raise ValueError(f"{self.p.name}: the cycle left its maps")
         if stations is not None:
-            stations.update(locals())
-        return _Eval(err, out, n1dot, n2dot, qpc, hl_h_new, hl_l_new, idx_h, idx_l, t_mean)
+            stations.update(zip(K.STATIONS, v.tolist()))
+        out = self._outputs(v, inp.command.lever, 0)
+        return _Eval(tuple(v[:N_BAL].tolist()), out, out.n1dot_rpm_s, out.n2dot_rpm_s,
+                     float(v[K.V_QPC]), r[0], r[1], r[2], r[3], float(v[K.V_T_MEAN]))
+
+    @staticmethod
+    def _outputs(v, lever: float, passes: int) -> TurbofanOutputs:
+        """The outputs record of a station vector."""
+        vals = v[_OUT_IDX].tolist()
+        return tuple.__new__(TurbofanOutputs, (lever, "run", *vals[:-2], passes,
+                                               vals[-2] != 0.0, vals[-1], False, True))
 
     # ----------------------------------------------------------------- balance
     def jacobian(self, x, n1, n2, wf, tm, hl_h, hl_l, idx_h, idx_l, inp, steady=False):
-        base = self.evaluate(x, n1, n2, wf, tm, hl_h, hl_l, idx_h, idx_l, inp, steady)
         jac = np.empty((N_BAL, N_BAL))
-        e0 = np.array(base.err)
-        for j in range(N_BAL):
-            xp = list(x)
-            h = 1e-6 * max(abs(xp[j]), 0.01)
-            xp[j] += h
-            ev = self.evaluate(tuple(xp), n1, n2, wf, tm, hl_h, hl_l, idx_h, idx_l, inp, steady)
-            jac[:, j] = (np.array(ev.err) - e0) / h
-        return jac, base
+        v = np.empty(K.N_STATIONS)
+        r = K.jacobian(self.p.packed, np.array(x, dtype=np.float64), float(n1), float(n2),
+                       float(wf), float(tm), float(hl_h), float(hl_l), tuple(idx_h),
+                       tuple(idx_l), _inputs(inp), _health(inp.health), bool(steady), jac, v)
+        if not r[4]:
+            raise ValueError(f"{self.p.name}: the cycle left its maps")
+        return jac, self._eval(v, r, inp)
 
     def step(self, s: TurbofanState, inp: EngineInputs, dt_s: float):
         p = self.p
@@ -545,7 +422,7 @@ class TurbofanEngine:
                     break
                 x = self._limited(x, (_inverse(jac) @ np.array(ev.err)).tolist())
             out = ev.out._replace(off_map=True)
-            new = s._replace(x=x, jac=jac, jinv=_inverse(jac), hl_hpt=ev.hl_hpt,
+            new = s._replace(w=balance_buffer(x, jac, _inverse(jac)), hl_hpt=ev.hl_hpt,
                              hl_lpt=ev.hl_lpt, idx_hpt=ev.idx_hpt, idx_lpt=ev.idx_lpt,
                              n1dot_rpm_s=0.0, n2dot_rpm_s=0.0, p3_psia=out.p3_psia,
                              egt_degR=out.t45_degR, last_out=out)
@@ -555,81 +432,40 @@ class TurbofanEngine:
 
     def _step(self, s: TurbofanState, inp: EngineInputs, dt_s: float):
         """Integrate speeds and metal temperature over the step (derivatives at its start), run
-        the control at the new time, then balance the cycle there with a fixed number of passes."""
+        the control at the new time, then balance the cycle there with a fixed number of passes:
+        the kernel turbofan_kernel.run_step."""
         p = self.p
-        n1 = s.n1_rpm + s.n1dot_rpm_s * dt_s
-        n2 = s.n2_rpm + s.n2dot_rpm_s * dt_s
-        tm = s.tm_burner_degR + s.qpc_btu_s * dt_s / p.soak_metal_capacity_btu_degR
-        elapsed = s.ctrl_elapsed_s + dt_s
-        wf, ru, trim = s.wf_pph, s.ctrl_ru, s.ctrl_trim
-        fa = inp.faults
+        fa, c, sn = inp.faults, inp.command, inp.sensed
         faulted = fa is not NO_FAULTS
-        if faulted:
-            # a dragged spool stops, never turns backwards
-            n1 = n1 if n1 > MIN_SPEED_RPM else MIN_SPEED_RPM
-            n2 = n2 if n2 > MIN_SPEED_RPM else MIN_SPEED_RPM
-        if elapsed >= p.control.sample_period_s - 1e-9:      # the EEC runs on its own frame
-            wf, ru, trim = p.control.step(inp, elapsed, n1, n2, s.n1dot_rpm_s,
-                                          s.n2dot_rpm_s, s.p3_psia, s.egt_degR, ru, trim,
-                                          p.n1_design_rpm, p.n2_design_rpm)
-            elapsed = 0.0
-            if faulted:
-                # metered: the EEC's command times the valve's error, capped at what the pump
-                # gives (the EEC keeps its command, ru: it cannot see the error)
-                wf *= fa.fuel_scale
-                if wf > fa.fuel_max_pph:
-                    wf = fa.fuel_max_pph
-        x, jac, jinv = s.x, s.jac, s.jinv
-        b = p.broyden_damping
-        prev = None
-        for k in range(p.balance_passes):
-            ev = self._evaluate_safe(x, n1, n2, wf, tm, s, inp)
-            if ev is None:                       # off every map: back to the last good point
-                x = prev[0] if prev is not None else s.x
-                jac, ev = self.jacobian(x, n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt,
-                                        s.idx_lpt, inp)
-                jinv = _inverse(jac)
-                prev = None
-            e = np.array(ev.err)
-            if prev is not None:                      # damped Broyden update, AIR4548B Eq. 14
-                sx, ye = np.subtract(x, prev[0]), e - prev[1]
-                ss = float(sx @ sx)
-                if ss > 0.0:
-                    u = b * (ye - jac @ sx)
-                    jac = jac + np.outer(u, sx) / ss
-                    # the same rank-one change applied to the inverse (Sherman-Morrison)
-                    hu = jinv @ u
-                    denom = ss + float(sx @ hu)
-                    if abs(denom) > 1e-12 * ss:
-                        jinv = jinv - np.outer(hu, sx @ jinv) / denom
-                    else:
-                        jinv = _inverse(jac)
-            prev = (x, e)
-            x = self._limited(x, (jinv @ e).tolist())
-        refreshed = False
-        if ev.out.residual_max > p.refresh_residual:
-            # the carried Jacobian no longer describes the engine: recompute it here (costly,
-            # rare: counted in the outputs) and take its Newton step for the next frame
-            jac, ev2 = self.jacobian(prev[0], n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt,
-                                     s.idx_lpt, inp)
-            jinv = _inverse(jac)
-            x = self._limited(prev[0], (jinv @ np.array(ev2.err)).tolist())
-            refreshed = True
-        out = ev.out._replace(passes=p.balance_passes + (N_BAL + 1 if refreshed else 0))
-        new = TurbofanState(n1, n2, ev.n1dot, ev.n2dot, tm, ev.qpc, ev.hl_hpt, ev.hl_lpt,
-                            ev.idx_hpt, ev.idx_lpt, x, jac, jinv, wf, ru,
-                            out.p3_psia, out.t45_degR, out, elapsed, trim)
+        fl, ld = inp.flight, inp.loads
+        w = np.empty(K.N_W)
+        n1, n2, tm, wf, ru, trim, elapsed, qpc, hl_h, hl_l, idx_h, idx_l, status = K.run_step(
+            p.packed, p.control.packed, s.n1_rpm, s.n2_rpm, s.n1dot_rpm_s, s.n2dot_rpm_s,
+            s.tm_burner_degR, s.qpc_btu_s, s.hl_hpt, s.hl_lpt, s.idx_hpt, s.idx_lpt, s.w,
+            s.wf_pph, s.ctrl_ru, s.p3_psia, s.egt_degR, s.ctrl_elapsed_s, s.ctrl_trim,
+            fl.p2_psia, fl.t2_degR, fl.pamb_psia, fl.v0_ft_s, ld.bleed_frac, ld.offtake_hp,
+            fa.lp_drag_lbf_ft, fa.hp_drag_lbf_ft, _health(inp.health),
+            TRUE_SENSED if sn is TRUE_SENSORS else sensed_vector(sn), float(c.lever),
+            bool(c.on_ground), bool(c.approach), float(fl.mach),
+            faulted and fa.n1_control_lost, faulted, fa.fuel_scale, fa.fuel_max_pph, dt_s, w)
+        if status >= 2:
+            raise ValueError(f"{p.name}: the balance left the maps")
+        vals = w[K.W_OUT:].tolist()
+        out = tuple.__new__(TurbofanOutputs, (
+            c.lever, "run", *vals[:-2], p.balance_passes + (N_BAL + 1 if status == 1 else 0),
+            vals[-2] != 0.0, vals[-1], False, True))
+        new = tuple.__new__(TurbofanState, (n1, n2, out.n1dot_rpm_s, out.n2dot_rpm_s, tm, qpc,
+                                            hl_h, hl_l, idx_h, idx_l, w, wf, ru,
+                                            out.p3_psia, out.t45_degR, out, elapsed, trim))
         return new, out
 
     def _limited(self, x, dx):
-        """x - dx with the step scaled so that no independent moves more than its limit."""
-        scale = 1.0
-        for d, lim in zip(dx, self.p.step_limits):
-            if abs(d) * scale > lim:
-                scale = lim / abs(d)
-        gh_f, bpr, gh_b, gh_c, pr_h, pr_l = (v - scale * d for v, d in zip(x, dx))
-        lo = self.p.independent_floors
-        return (gh_f, max(bpr, lo[0]), gh_b, gh_c, max(pr_h, lo[1]), max(pr_l, lo[1]))
+        """x - dx with the step scaled so that no independent moves more than its limit (the
+        kernel turbofan_kernel.limited)."""
+        out = np.empty(N_BAL)
+        K.limited(self.p.packed, np.array(x, dtype=np.float64), np.array(dx, dtype=np.float64),
+                  out)
+        return tuple(out.tolist())
 
     def _evaluate_safe(self, x, n1, n2, wf, tm, s, inp):
         try:
@@ -658,7 +494,8 @@ class TurbofanEngine:
         for x0 in (s.x, self.p.x_design):
             try:
                 with np.errstate(all="ignore"):
-                    return self._rebalance(s._replace(x=x0), inp, tol)
+                    return self._rebalance(s._replace(w=balance_buffer(x0, s.jac, s.jinv)), inp,
+                                       tol)
             except OFF_MAP + (np.linalg.LinAlgError, RuntimeError):
                 continue
         raise RuntimeError(f"{self.p.name}: no balance at these speeds and fuel")
@@ -677,7 +514,7 @@ class TurbofanEngine:
                 raise RuntimeError("balance did not converge")
             if abs(ev.hl_hpt - hl_h) < 1e-10 and abs(ev.hl_lpt - hl_l) < 1e-10:
                 out = ev.out._replace(passes=0)
-                new = s._replace(x=x, jac=jac, jinv=_inverse(jac), hl_hpt=ev.hl_hpt,
+                new = s._replace(w=balance_buffer(x, jac, _inverse(jac)), hl_hpt=ev.hl_hpt,
                                  hl_lpt=ev.hl_lpt, idx_hpt=ev.idx_hpt, idx_lpt=ev.idx_lpt,
                                  n1dot_rpm_s=ev.n1dot, n2dot_rpm_s=ev.n2dot, qpc_btu_s=ev.qpc,
                                  p3_psia=out.p3_psia, egt_degR=out.t45_degR, last_out=out)
@@ -821,7 +658,7 @@ class TurbofanEngine:
         jac, ev = self.jacobian(x, n1, n2, wf, tm, hl_h, hl_l, ev.idx_hpt, ev.idx_lpt, inp)
         out = ev.out._replace(passes=0)
         s = TurbofanState(n1, n2, ev.n1dot, ev.n2dot, tm, ev.qpc, hl_h, hl_l, ev.idx_hpt,
-                          ev.idx_lpt, x, jac, _inverse(jac), wf, wf / out.p3_psia,
+                          ev.idx_lpt, balance_buffer(x, jac, _inverse(jac)), wf, wf / out.p3_psia,
                           out.p3_psia, out.t45_degR, out, 0.0,
                           p.control.steady_trim(loop, inp, out, p.n1_design_rpm,
                                                 p.n2_design_rpm))

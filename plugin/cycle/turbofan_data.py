@@ -19,7 +19,7 @@ from ..control.fadec import TurbofanControl
 from ..control.ratings import load_ratings
 from ..units import BTU_S_PER_HP, P_SL_PSIA, T_SL_DEGR, degC_to_degR
 from .compressor import CompressorMap
-from .gas import GasModel
+from .gas import STATION_EXIT, STATION_INLET, GasModel
 from .maps import ScaledCompressor, ScaledTurbine
 from .nozzle import convergent_flow, convergent_gross_thrust
 from .thermo import compress, expand_ideal
@@ -170,7 +170,7 @@ def design_cycle(gas, d: Design, t4: float, los: Losses, air: AirSystem, bur: Bu
     w41 = w4 + wc1
     h41 = (w4 * h4 + wc1 * h3) / w41
     far41 = wf / (w41 - wf)
-    t41 = gas.t_products(h41, far41, gas.t_from_hj_turbine_inlet)
+    t41 = gas.t_products(h41, far41, STATION_INLET)
     pw_hpc = w21 * dh_c
     par_hp = sh.hp_parasitic_frac * pw_hpc
     pw_hpt = pw_hpc + par_hp + air.offtake_design_hp * BTU_S_PER_HP
@@ -179,7 +179,7 @@ def design_cycle(gas, d: Design, t4: float, los: Losses, air: AirSystem, bur: Bu
     w45 = w41 + wc2
     h45 = (w41 * (h41 - dh_h) + wc2 * h3) / w45
     far45 = wf / (w45 - wf)
-    t45 = gas.t_products(h45, far45, gas.t_from_hj_turbine_exit)
+    t45 = gas.t_products(h45, far45, STATION_EXIT)
     p45 = p4 / pr_h
     p48 = p45 * (1.0 - los.hpt_lpt_duct_dp)
     pw_fan, pw_boost = w13 * dh_f + w21 * dh_hub, w21 * dh_b
@@ -187,7 +187,7 @@ def design_cycle(gas, d: Design, t4: float, los: Losses, air: AirSystem, bur: Bu
     dh_l = (pw_fan + pw_boost + par_lp) / w45
     pr_l = _turbine_pr(gas, h45, t45, far45, d.lpt_eff, dh_l)
     h5 = h45 - dh_l
-    t5 = gas.t_products(h5, far45, gas.t_from_hj_turbine_exit)
+    t5 = gas.t_products(h5, far45, STATION_EXIT)
     p5 = p48 / pr_l
     p7 = p5 * (1.0 - los.core_exhaust_dp)
     p17 = p13 * (1.0 - los.bypass_duct_dp)

@@ -18,18 +18,18 @@ regime are the full-range wrapper's (fullrange.py, phases.py).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
 from ..config import num, nums
-from ..control.gexx import GexxControl, measured
+from ..control.fadec import TRUE_SENSED, sensed_vector
+from ..control.gexx import GexxControl
 from ..interfaces import NEW, NO_FAULTS, TRUE_SENSORS, Capabilities, EngineInputs, Loads, limit
 from ..tables import fct
-from ..units import G_LBM_FT_PER_LBF_S2, J_FT_LBF_PER_BTU, S_PER_H, T_SL_DEGR
+from ..units import S_PER_H, T_SL_DEGR
 
-BTU_S_PER_LBF_FT_RPM = 2.0 * math.pi / 60.0 / J_FT_LBF_PER_BTU   # torque x speed -> power
 MIN_SPEED_RPM = 1.0         # a spool dragged to a stop is held here (the wrapper hands it down)
 from .burner import Burner
 from .compressor import CompressorMap
@@ -37,7 +37,8 @@ from .gas import GasModel
 from .nozzle import Nozzle
 from .solver import OFF_MAP, newton
 from .turbine import TurbineMap
-from .volume import Volume, exhaust_substeps
+from . import turbojet_kernel as K
+from .volume import Volume
 
 
 @dataclass(frozen=True, slots=True)
@@ -108,6 +109,10 @@ class GexxParams:
     control: GexxControl
     time0: Time0Tables
     scaling: Scaling = Scaling()
+    packed: np.ndarray = field(default=None, compare=False, repr=False)   # derived: the kernels'
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "packed", K.pack_gexx(self))
 
 
 class GexxState(NamedTuple):
@@ -200,6 +205,13 @@ class GexxOutputs(NamedTuple):
     @property
     def w_core_lbm_s(self) -> float:
         return self.w2_lbm_s
+
+
+_NEW_HEALTH = np.ones(13)
+
+
+def _health(h) -> np.ndarray:
+    return _NEW_HEALTH if h is NEW else np.array(h, dtype=np.float64)
 
 
 class GexxEngine:
@@ -298,163 +310,72 @@ class GexxEngine:
         return new._replace(last_out=out), out
 
     def _step(self, s: GexxState, inp: EngineInputs, dt_s: float) -> tuple[GexxState, GexxOutputs]:
+        """The kernel turbojet_kernel.step: speed and metal temperature integrated, the control
+        on its own frame, the cycle at the new time."""
         p = self.p
-        n = s.n_rpm if s.hold_speed else s.n_rpm + s.ndot_rpm_s * dt_s
-        if inp.faults is not NO_FAULTS and n < MIN_SPEED_RPM:
-            n = MIN_SPEED_RPM              # a dragged spool stops, never turns backwards
-        tm = s.tm_burner_degR + s.qpc_btu_s * dt_s * p.burner.soak_metal_gain \
-            / p.scaling.mass_factor
-        elapsed = s.ctrl_elapsed_s + dt_s
-        cmd = (s.wf_pph, s.a8_in2, s.vsv_deg)
-        if elapsed >= p.control.sample_period_s - 1e-9:
-            cmd = self._control(s, inp, elapsed, n)
-            elapsed = 0.0
-        return self._evaluate(n, tm, s, inp, dt_s, False, False, cmd, elapsed)
+        fl, fa, sn = inp.flight, inp.faults, inp.sensed
+        faulted = fa is not NO_FAULTS
+        o = np.empty(K.N_OUT)
+        n, tm, wf, a8, vsv, elapsed, nxt, idx, status = K.step(
+            p.packed, s.n_rpm, s.ndot_rpm_s, s.qpc_btu_s, s.gh_guess, s.hl41r_guess, s.p5q_guess,
+            s.tm_burner_degR, s.w7_lbm_s, s.h7_btu_lbm, s.p7_psia, s.wf_pph, s.a8_in2,
+            s.vsv_deg, s.trb_idx, s.p3q2, s.ctrl_elapsed_s, s.hold_speed,
+            float(inp.command.lever), fl.p2_psia, fl.t2_degR, fl.pamb_psia, fl.v0_ft_s,
+            inp.loads.bleed_frac, _health(inp.health),
+            TRUE_SENSED if sn is TRUE_SENSORS else sensed_vector(sn), sn is TRUE_SENSORS,
+            faulted, fa.fuel_scale, fa.fuel_max_pph, fa.lp_drag_lbf_ft + fa.hp_drag_lbf_ft,
+            dt_s, o)
+        if status:
+            raise ValueError(f"{p.name}: the cycle left its maps")
+        return self._made(n, tm, wf, a8, vsv, elapsed, nxt, idx, o, inp.command.lever)
 
     def _control(self, s: GexxState, inp: EngineInputs, ctrl_dt_s: float,
                  n_rpm: float) -> tuple[float, float, float]:
-        """CNTRL over its sample period ctrl_dt_s at speed n_rpm; it measures P3/P2 and the speed
-        derivative of the last evaluation, as in the listing, through its sensors (Sensed).
-        Returns (fuel pph, A8, VSV)."""
-        p = self.p
-        f = inp.flight
-        t2, p3q2 = f.t2_degR, s.p3q2
-        if inp.sensed is not TRUE_SENSORS:
-            n_rpm, t2, p3q2 = measured(inp.sensed, n_rpm, t2, p3q2, f.p2_psia,
-                                       p.design_speed_rpm)
-        pnrm = n_rpm * p.corrected_speed_gain / math.sqrt(t2)
-        wf, a8 = p.control.step(inp.command.lever, ctrl_dt_s, pnrm, n_rpm, s.ndot_rpm_s, p3q2,
-                                s.wf_pph, s.a8_in2)
-        return wf, a8, p.compressor.vsv.nominal_deg(pnrm)
+        """CNTRL over its sample period ctrl_dt_s at speed n_rpm (the kernel
+        turbojet_kernel.control): (fuel pph, A8, VSV)."""
+        f, sn = inp.flight, inp.sensed
+        return K.control(self.p.packed, float(inp.command.lever), float(ctrl_dt_s), float(n_rpm),
+                         float(s.ndot_rpm_s), float(f.t2_degR), float(f.p2_psia), float(s.p3q2),
+                         float(s.wf_pph), float(s.a8_in2),
+                         TRUE_SENSED if sn is TRUE_SENSORS else sensed_vector(sn),
+                         sn is TRUE_SENSORS)
+
+    @staticmethod
+    def _made(n, tm, wf, a8, vsv, elapsed, nxt, idx, o, lever):
+        """The state and outputs of a kernel's evaluation."""
+        vals = o.tolist()
+        out = tuple.__new__(GexxOutputs, (lever, "run", *vals[:-1], vals[-1] != 0.0, False,
+                                          True))
+        ndot, qpc, gh, hl41r, p5q, w7, h7, p7, p3q2 = nxt
+        new = tuple.__new__(GexxState, (n, ndot, qpc, gh, hl41r, p5q, tm, w7, h7, p7, wf, a8, vsv,
+                                        idx, p3q2, elapsed, False, out))
+        return new, out
 
     def _evaluate(self, xnh: float, tm: float, s: GexxState, inp: EngineInputs, dt_s: float,
                   init_volume: bool, bisect: bool, cmd: tuple[float, float, float] | None = None,
                   ctrl_elapsed_s: float | None = None) -> tuple[GexxState, GexxOutputs]:
         """The cycle at speed xnh and metal temperature tm with the guesses and volume of s and
         the commands cmd = (fuel pph, A8, VSV), s's own by default: derivatives, next guesses, the
-        volume advanced over dt_s, and the outputs."""
+        volume advanced over dt_s, and the outputs (the kernel turbojet_kernel.evaluate). Off
+        every map: ValueError."""
         wf_pph, a8_in2, vsv_deg = (s.wf_pph, s.a8_in2, s.vsv_deg) if cmd is None else cmd
         if ctrl_elapsed_s is None:
             ctrl_elapsed_s = s.ctrl_elapsed_s
         p = self.p
-        gas = p.gas
-        k = p.scaling.flow_factor
-        loss_scale = 1.0 / (k * k)
-        fl = inp.flight
-        p2, t2, pamb = fl.p2_psia, fl.t2_degR, fl.pamb_psia
-        hl = inp.health
-        if hl is NEW:
-            c_flow = c_eff = b_eff = t_flow = t_eff = n_area = 1.0
-        else:
-            c_flow, c_eff, b_eff = hl.hpc_flow, hl.hpc_eff, hl.burner_eff
-            t_flow, t_eff, n_area = hl.hpt_flow, hl.hpt_eff, hl.core_nozzle_area
-        rt2 = math.sqrt(t2)
-        pnrm = xnh * p.corrected_speed_gain / rt2
-        h2 = gas.h_air(t2)
-        rni = p2 * (t2 + p.reynolds_p_gain) / (p.reynolds_t2_gain * t2 * t2)
-        # compressor
-        p3q2, w2rm, hrm2, _, _ = p.compressor.evaluate(s.gh_guess, pnrm, vsv_deg, rni,
-                                                       c_flow, c_eff)
-        w2r = p.map_flow_factor * w2rm
-        dh3 = hrm2 * t2
-        h3 = h2 + dh3
-        w2 = k * w2r * p2 / rt2 * p.corrected_flow_gain
-        t3 = gas.t_air(h3)
-        w3 = w2
-        pw_c = w3 * dh3
-        p3 = p3q2 * p2
-        # compressor-discharge bleeds: cooling (fractions of W2) and customer bleed (of W3)
-        wc_nch = p.cool_nonchargeable_frac * w2
-        wc_ch = p.cool_chargeable_frac * w2
-        bleed = inp.loads.bleed_frac * w3
-        w36 = w3 - (wc_nch + wc_ch) - bleed
-        # burner with heat soak
-        fa = inp.faults
-        faulted = fa is not NO_FAULTS
-        wf_burnt = wf_pph
-        if faulted:
-            # metered: the command times the valve's error, capped at what the pump gives
-            wf_burnt = wf_pph * fa.fuel_scale
-            if wf_burnt > fa.fuel_max_pph:
-                wf_burnt = fa.fuel_max_pph
-        wfc = wf_burnt / S_PER_H
-        t4, p4, w4, far4, qpc = p.burner.evaluate(w36, wfc, t3, p3, tm, loss_scale,
-                                                  b_eff)
-        h4 = gas.h_products(t4, far4)
-        p5 = s.p5q_guess * p2 * w2rm
-        p5_turb = p5
-        # turbine
-        w41 = w4 + wc_ch
-        h41 = (w4 * h4 + wc_ch * h3) / w41
-        far41 = wfc / (w41 - wfc)
-        t41 = gas.t_products(h41, far41, gas.t_from_hj_turbine_inlet)
-        tff41 = w41 * math.sqrt(t41) / p4 / k
-        p4q5 = p4 / p5
-        idx = s.trb_idx
-        if bisect or init_volume:
-            idx = p.turbine.initial_indices(p4q5, xnh, t41, s.hl41r_guess)
-        wrb41, hrm41, hl41rp, _, idx, off_map, _ = p.turbine.evaluate(
-            p4q5, xnh, t41, s.hl41r_guess, idx)
-        wrb41 = wrb41 * t_flow
-        ytff = (wrb41 - tff41) / wrb41
-        yl41r = hl41rp - s.hl41r_guess
-        dh41 = hrm41 * t41 * t_eff
-        h5p = h41 - dh41
-        w5 = w41 + wc_nch
-        h5 = (w41 * h5p + wc_nch * h3) / w5
-        far5 = wfc / (w5 - wfc)
-        t5 = gas.t_products(h5, far5, gas.t_from_hj_turbine_exit)
-        # shaft power balance (Eq. 2)
-        pw_t = w41 * dh41
-        pw_acc = k * p.accessory_scale * xnh * xnh * (p.accessory_c2 + xnh * p.accessory_c3)
-        j = p.inertia_slug_ft2 * p.scaling.mass_factor
-        if not faulted:
-            xnhdot = p.accel_const * (pw_t - pw_c - pw_acc) / (j * xnh)
-        else:                            # a malfunction's drag torque on the shaft
-            pw_drag = (fa.lp_drag_lbf_ft + fa.hp_drag_lbf_ft) * xnh * BTU_S_PER_LBF_FT_RPM
-            xnhdot = p.accel_const * (pw_t - pw_c - pw_acc - pw_drag) / (j * xnh)
-        # station-7 volume and nozzle, substepped over the coming step
-        w7, h7, p7 = s.w7_lbm_s, s.h7_btu_lbm, s.p7_psia
-        duct = p.exhaust_loss_coeff * loss_scale
-        if init_volume:      # the listing's first VD7 call: volume at the turbine-exit state
-            p7, h7, w7 = p5 - duct * w5 * w5 * t5 / p5, h5, w5
-        gas_noz = gas.t_from_hj_nozzle
-        t7 = gas.t_products(h7, wfc / (w7 - wfc), gas_noz)
-        noz = p.nozzle
-        fg = noz.gross_thrust(w7, t7, p7, gas.gamma_of_h(h7), pamb)
-        w7_now, p7_now, t7_now = w7, p7, t7
-        n_sub = math.ceil(dt_s / p.volume.substep_max_s - 1e-9)   # 0 for dt_s = 0: no volume step
-        cm, cce = p.volume.gains(dt_s / max(n_sub, 1), k)
-        p5, w5, h7, p7, w7 = exhaust_substeps(cm, cce, n_sub, gas.gamma_of_h(h5), h5, p5, w5, t5,
-                                              duct, wfc, w7, h7, p7, a8_in2 * n_area,
-                                              pamb, noz, gas)
-        gh_next = s.gh_guess - p.turbine_gh_relax * ytff
-        cmap = p.compressor
-        if not cmap.gh_min <= gh_next <= cmap.gh_max:        # outside the map's use: hold it
-            gh_next = cmap.gh_min if gh_next < cmap.gh_min else cmap.gh_max
-            off_map = True
-        ram = w2 * fl.v0_ft_s / G_LBM_FT_PER_LBF_S2
-        out = GexxOutputs(
-            lever=inp.command.lever, phase="run", n_rpm=xnh, n_pct=100.0 * xnh / p.design_speed_rpm,
-            ndot_rpm_s=xnhdot, pnrm_pct=pnrm, p3q2=p3q2, wf_pph=wf_burnt, a8_in2=a8_in2,
-            vsv_deg=vsv_deg, w2_lbm_s=w2, p3_psia=p3, t3_degR=t3, t4_degR=t4, t41_degR=t41,
-            p5_psia=p5_turb, t5_degR=t5, w5_lbm_s=w41 + wc_nch, p7_psia=p7_now, t7_degR=t7_now,
-            w7_lbm_s=w7_now, bleed_lbm_s=bleed, pw_turbine_btu_s=pw_t,
-            pw_compressor_btu_s=pw_c, pw_accessory_btu_s=pw_acc, thrust_gross_lbf=fg,
-            ram_drag_lbf=ram, thrust_lbf=fg - ram,
-            off_map=off_map or pnrm > p.compressor.pnrm_max_pct
-            or p7_now / pamb > (noz.cd_max - noz.cd_intercept) / noz.cd_slope + 1.0,
-        )
-        new = GexxState(
-            n_rpm=xnh, ndot_rpm_s=xnhdot, qpc_btu_s=qpc,
-            gh_guess=gh_next,
-            hl41r_guess=s.hl41r_guess + p.turbine_loss_relax * yl41r,
-            p5q_guess=p5 / (p2 * w2rm), tm_burner_degR=tm,
-            w7_lbm_s=w7, h7_btu_lbm=h7, p7_psia=p7,
-            wf_pph=wf_pph, a8_in2=a8_in2, vsv_deg=vsv_deg, trb_idx=idx,
-            p3q2=p3 / p2, ctrl_elapsed_s=ctrl_elapsed_s, last_out=out,
-        )
-        return new, out
+        fl, fa = inp.flight, inp.faults
+        o = np.empty(K.N_OUT)
+        nxt, idx, status = K.evaluate(
+            p.packed, float(xnh), float(tm), float(s.gh_guess), float(s.hl41r_guess),
+            float(s.p5q_guess), float(s.w7_lbm_s), float(s.h7_btu_lbm), float(s.p7_psia),
+            tuple(int(i) for i in s.trb_idx), float(wf_pph), float(a8_in2), float(vsv_deg),
+            float(fl.p2_psia), float(fl.t2_degR), float(fl.pamb_psia), float(fl.v0_ft_s),
+            float(inp.loads.bleed_frac), _health(inp.health), fa is not NO_FAULTS,
+            fa.fuel_scale, fa.fuel_max_pph, fa.lp_drag_lbf_ft + fa.hp_drag_lbf_ft, float(dt_s),
+            bool(init_volume), bool(bisect), o)
+        if status:
+            raise ValueError(f"{p.name}: the cycle left its maps")
+        return self._made(float(xnh), float(tm), float(wf_pph), float(a8_in2), float(vsv_deg),
+                          float(ctrl_elapsed_s), nxt, idx, o, inp.command.lever)
 
     # ----------------------------------------------------------------- initialization
     def _guess(self, inp: EngineInputs) -> GexxState:
@@ -473,7 +394,7 @@ class GexxEngine:
             qpc_btu_s=0.0, gh_guess=tab(t.gh), hl41r_guess=tab(t.hl41r), p5q_guess=tab(t.p5q),
             tm_burner_degR=tab(t.tm_burner_degR) * theta, w7_lbm_s=0.0, h7_btu_lbm=0.0,
             p7_psia=0.0, wf_pph=k * fl.p2_psia * tab(t.wf_over_p2) * math.sqrt(theta),
-            a8_in2=k * tab(t.a8_in2), vsv_deg=p.compressor.vsv.nominal_deg(pla),
+            a8_in2=k * tab(t.a8_in2), vsv_deg=p.compressor.nominal_vsv_deg(pla),
             trb_idx=(0, 0, 0, 0, 0))
 
     def time0_state(self, inp: EngineInputs) -> tuple[GexxState, GexxOutputs]:
@@ -515,7 +436,7 @@ class GexxEngine:
         return GexxState(n_rpm=x[0], ndot_rpm_s=0.0, qpc_btu_s=0.0, gh_guess=x[1],
                          hl41r_guess=x[2], p5q_guess=x[3], tm_burner_degR=x[4], w7_lbm_s=x[5],
                          h7_btu_lbm=x[6], p7_psia=x[7], wf_pph=x[8], a8_in2=x[9],
-                         vsv_deg=p.compressor.vsv.nominal_deg(pnrm), trb_idx=(0, 0, 0, 0, 0))
+                         vsv_deg=p.compressor.nominal_vsv_deg(pnrm), trb_idx=(0, 0, 0, 0, 0))
 
     def _residuals(self, x, inp: EngineInputs, fixed: dict[int, float]):
         """Steady-state residuals: every state stationary under one step, both loops nulled."""

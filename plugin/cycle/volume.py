@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import math
 
 from ..config import Section, load, num
+from ..jit import kernel
 
 
 @dataclass(frozen=True, slots=True)
@@ -40,23 +41,25 @@ def exhaust_substeps(vol_cm: float, vol_cce: float, n_sub: int, gamma: float, h5
                      noz, gas) -> tuple[float, float, float, float, float]:
     """n_sub substeps of the station-7 volume (VD7/VDPHXX, errata #10) discharging through the
     nozzle, whose flow W7 is relaxed each substep toward the nozzle's own flow balance (lines
-    1571-1593, errata #9). Returns (P5, W5, H7, P7, W7) as the listing leaves them.
+    1571-1593, errata #9). Returns (P5, W5, H7, P7, W7) as the listing leaves them (the kernel
+    substeps, with the nozzle's and the gas model's data)."""
+    tc = gas.t_from_hj_nozzle
+    return substeps(vol_cm, vol_cce, n_sub, gamma, h5, p5, w5, t5, duct_coeff, wfc, w7, h7, p7,
+                    a8_in2, pamb, tc[0], tc[1], tc[2], tc[3], gas.strip_gain, gas.strip_offset,
+                    noz.cd_slope, noz.cd_intercept, noz.cd_max, noz.crit_flow_a, noz.crit_flow_b,
+                    noz.choke_fps_a, noz.choke_fps_b, noz.subcrit_c1, noz.subcrit_c2,
+                    noz.flow_relax)
 
-    Inlined on purpose: this loop is most of the engine's step cost.
-    """
+
+@kernel
+def substeps(vol_cm, vol_cce, n_sub, gamma, h5, p5, w5, t5, duct_coeff, wfc, w7, h7, p7, a8_in2,
+             pamb, c0, c1, c2, c3, sg, so, cd_s, cd_i, cd_max, fa, fb, ha, hb, s1, s2, relax):
+    """exhaust_substeps with the nozzle's data (Nozzle's fields) and the products' nozzle
+    temperature fit (c0..c3, strip gain and offset) as scalars."""
     qgm = 1.0 / gamma
     ce = (gamma - 1.0) * vol_cce
     dcm = vol_cm * ce
     cm = vol_cm
-    tc = gas.t_from_hj_nozzle
-    c0, c1, c2, c3 = tc[0], tc[1], tc[2], tc[3]
-    sg, so = gas.strip_gain, gas.strip_offset
-    cd_s, cd_i, cd_max = noz.cd_slope, noz.cd_intercept, noz.cd_max
-    fa, fb = noz.crit_flow_a, noz.crit_flow_b
-    ha, hb = noz.choke_fps_a, noz.choke_fps_b
-    s1, s2 = noz.subcrit_c1, noz.subcrit_c2
-    relax = noz.flow_relax
-    sqrt = math.sqrt
     duct_t5 = -duct_coeff * t5
     for _ in range(n_sub):
         dp57 = duct_t5 * w5 * w5 / p5
@@ -86,7 +89,7 @@ def exhaust_substeps(vol_cm: float, vol_cce: float, n_sub: int, gamma: float, h5
         cd = cd_s * (pr - 1.0) + cd_i
         if cd > cd_max:
             cd = cd_max
-        fps = pr * (w7 * sqrt(t7) / (cd * a8_in2) / p7 / (fa - fb * t7))
+        fps = pr * (w7 * math.sqrt(t7) / (cd * a8_in2) / p7 / (fa - fb * t7))
         req = fps
         if fps <= ha - hb * t7:
             req = 1.0 - s1 * fps + s2 * fps * fps

@@ -19,7 +19,6 @@ The model ignores Health (its tables are those of the new engine); its EEC reads
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from dataclasses import dataclass, make_dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -28,8 +27,11 @@ from typing import NamedTuple
 import numpy as np
 
 from ..config import ConfigError, open_section
-from ..interfaces import Capabilities, EngineInputs, engine_inputs
+from ..control.fadec import C_SAMPLE, TRUE_SENSED, control_step, sensed_vector
+from ..interfaces import NO_FAULTS, TRUE_SENSORS, Capabilities, EngineInputs, engine_inputs
+from ..jit import kernel
 from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
+from . import kernel as K
 from .schema import BLEED_REF_FRAC, FIELDS, FUEL_RATIOS, N1_OFFSETS, OFFTAKE_REF_HP, data_hash
 
 
@@ -70,45 +72,14 @@ D_N2DOT, D_N1DOT, D_DFG, D_DEGT, D_DP3 = (D[y] for y in _RESPONSES)
 ON_N1 = ("fg_core", "fg_bypass", "w2c", "core_frac", "tau_n1")
 
 
-def _pwl(x: float, xs: tuple, ys, at: int) -> float:
-    """Piecewise-linear in x over knots xs of the values ys[at:at + len(xs)], the end pieces
-    continued."""
-    n = len(xs) - 2
-    i = bisect_right(xs, x) - 1
-    i = 0 if i < 0 else n if i > n else i
-    x0 = xs[i]
-    j = at + i
-    y0 = ys[j]
-    return y0 + (x - x0) / (xs[i + 1] - x0) * (ys[j + 1] - y0)
-
-
-def _knot(x: float, xs: tuple):
-    """Segment of the knots xs that x lies on (the end ones beyond them) and its fraction."""
-    n = len(xs) - 2
-    i = bisect_right(xs, x) - 1
-    i = 0 if i < 0 else n if i > n else i
-    x0 = xs[i]
-    return i, (x - x0) / (xs[i + 1] - x0)
-
-
-EXTEND_FRAC = 0.1      # how far beyond its ends a curve extends linearly, as part of its span
-
 
 def _seg(xs, x):
     """Segment index and fraction of x in the increasing xs. Beyond the ends the end segments
     extend linearly, by at most EXTEND_FRAC of the curve's span (then the value holds):
     flight conditions between grid nodes put idle (each node's first point) and maximum a little
     outside some nodes' curves. (Not by a number of segments: a limiter can leave a short last
-    one.)"""
-    i = bisect_right(xs, x) - 1
-    n = len(xs) - 2
-    if i < 0:
-        x = max(x, xs[0] - EXTEND_FRAC * (xs[-1] - xs[0]))
-        i = 0
-    elif i > n:
-        x = min(x, xs[-1] + EXTEND_FRAC * (xs[-1] - xs[0]))
-        i = n
-    return i, (x - xs[i]) / (xs[i + 1] - xs[i])
+    one.) The kernel tf.kernel.seg."""
+    return K.seg(xs, len(xs), float(x))
 
 
 def _at(ys, i, f):
@@ -123,15 +94,10 @@ class TFParams:
     alt_ft: tuple
     mach: tuple
     nodes: tuple            # Curve per (alt, Mach), alt-major
-    table_n2: object        # numpy [node, point, ON_N2 value] (_pad): one gather reads the rows
-                            # of all four nodes around a flight condition
-    table_n2_flat: object   # the same as [node x point, value]
-    table_n2_points: int
-    table_n1_flat: object   # the ON_N1 values as [node x point, value]
-    table_n1_points: int
+    table_n2: object        # numpy [node, point, ON_N2 value] (_pad)
+    table_n1: object        # numpy [node, point, ON_N1 value]
     knots_n2: tuple         # per node, its corrected-N2 points (the nodes' n2c, n1c)
     knots_n1: tuple
-    rows_n1: tuple          # and the ON_N1 values
     control: object         # the aerothermo engine's EEC
     n1_design_rpm: float
     n2_design_rpm: float
@@ -141,6 +107,15 @@ class TFParams:
     offtake_max_hp: float
     soak_tau_s: float       # heat-soak time constant of the burner metal at idle
     provenance: tuple
+    # the kernels' packed forms: the knots padded [node, point] with each node's count, the
+    # grid, the scalars (tf.kernel F_*)
+    knots_n2_padded: object = None
+    knots_n1_padded: object = None
+    points_n2: object = None
+    points_n1: object = None
+    grid_alt: object = None
+    grid_mach: object = None
+    scalars: object = None
 
 
 class TFState(NamedTuple):
@@ -158,8 +133,9 @@ class TFState(NamedTuple):
     egt_degR: float
     ctrl_elapsed_s: float
     last_out: object = None
-    b_n2: tuple = ()        # the schedules at this state's speeds (on N2, on N1), as evaluated
-    b_n1: tuple = ()        # when it was made: the next step starts from them
+    b: object = None        # the schedules at this state's speeds (on N2, on N1), as evaluated
+                            # when it was made (the next step starts from them), and its
+                            # outputs: the buffer B_* (None: evaluated at the next step)
     ctrl_trim: float = 0.0  # the EEC's N2 demand trim (plugin/control/fadec.py)
 
 
@@ -195,12 +171,124 @@ class TFOutputs(NamedTuple):
         return self.wf_pph
 
 
-def lag19(y_prev: float, x: float, x_prev: float, tau: float, dt: float) -> float:
-    """First-order lag over one step with the input varying linearly across it (AIR4548B Eq. 19):
-    exact for a ramp, so consistent across update rates."""
-    e = math.exp(-dt / tau)
-    c = tau / dt * (1.0 - e)
-    return y_prev * e + x * (1.0 - c) + x_prev * (c - e)
+lag19 = K.lag19
+N_B2, N_B1 = len(ON_N2), len(ON_N1)
+# a TF state's buffer (TFState.b): the schedules on N2 and on N1 at its speeds, then the outputs
+# of the step that made it (tf.kernel O_*)
+B_N2, B_N1, B_OUT = 0, N_B2, N_B2 + N_B1
+N_BUF = B_OUT + K.N_OUT
+
+
+@kernel
+def tf_out(inp_v0, p2, th, de, wfc, n1c, n2c, tmc, b2, b1, n1d, n2d, o):
+    """The outputs at corrected speeds n1c, n2c and metal temperature tmc with the schedules b2
+    (on N2) and b1 (on N1) into o (tf.kernel O_*; speeds, fuel, rates are the caller's)."""
+    fc, fb, w2c, cf = b1[0], b1[1], b1[2], b1[3]
+    fc += b2[I_FG_OFF]                # the subsystems' offset (b2's steady values carry theirs)
+    # fuel over the steady fuel here, the fan off its steady speed here: where on their
+    # knots (shared by the three outputs' response groups)
+    iq, fq = K.knot(wfc / b2[I_WFC], Q_KNOTS)
+    jd, fd = K.knot(n1c / b2[I_N1C] - 1.0, D_KNOTS)
+    dtm = tmc - b2[I_TM]                  # metal hotter than steady here: more thrust
+    a, b = b2[Q_DFG + iq], b2[D_DFG + jd]
+    dfg = a + fq * (b2[Q_DFG + iq + 1] - a) + b + fd * (b2[D_DFG + jd + 1] - b) \
+        + b2[I_DFG_TM] * dtm
+    a, b = b2[Q_DEGT + iq], b2[D_DEGT + jd]
+    degt = a + fq * (b2[Q_DEGT + iq + 1] - a) + b + fd * (b2[D_DEGT + jd + 1] - b) \
+        + b2[I_EGT_TM] * dtm
+    a, b = b2[Q_DP3 + iq], b2[D_DP3 + jd]
+    dp3 = a + fq * (b2[Q_DP3 + iq + 1] - a) + b + fd * (b2[D_DP3 + jd + 1] - b) \
+        + b2[I_DP3_TM] * dtm
+    # net thrust: gross (the direct part of its response rides on the core) less the ram
+    # drag of the airflow, computed, not tabulated (a small difference of large numbers)
+    ram = w2c * de / math.sqrt(th) * inp_v0 / G_LBM_FT_PER_LBF_S2
+    f_core = (fc + dfg) * de - ram * cf
+    f_byp = fb * de - ram * (1.0 - cf)
+    rth = math.sqrt(th)
+    p3 = (b2[I_P3] + dp3) * de
+    o[K.O_N1] = n1c * rth * n1d / 100.0
+    o[K.O_N2] = n2c * rth * n2d / 100.0
+    o[K.O_N1_PCT] = n1c * rth
+    o[K.O_N2_PCT] = n2c * rth
+    o[K.O_P3] = p3
+    o[K.O_T45] = (b2[I_EGT] + degt) * th
+    o[K.O_F_CORE] = f_core
+    o[K.O_F_BYP] = f_byp
+    o[K.O_THRUST] = f_core + f_byp
+    o[K.O_TM] = tmc * th
+    o[K.O_OPR] = p3 / p2
+    o[K.O_W_BYPASS] = w2c * de / rth * (1.0 - cf)
+    o[K.O_W_CORE] = w2c * de / rth * cf
+
+
+@kernel
+def on_n2(t2tab, knots, npts, nodes, weights, n_nodes, n2c, kb, ko, out):
+    """Everything scheduled on corrected N2 (ON_N2 order) into out, with the subsystems'
+    offsets."""
+    K.schedules(t2tab, knots, npts, nodes, weights, n_nodes, n2c, out)
+    K.with_subsystems(out, kb, ko, I_N1C, I_WFC, I_EGT, I_P3, I_B_WFC, I_O_WFC, I_FG_OFF)
+
+
+@kernel
+def tf_step(t2tab, k2, p2n, t1tab, k1, p1n, alt_grid, mach_grid, f, c, n1c, n2c, x1, x2, tmc,
+            xtm, wf, ru, n1dot, n2dot, p3, egt, elapsed, trim, b_old, has_b, p2, t2, pamb, v0,
+            mach, bleed_frac, offtake_hp, lever, on_ground, approach, sensed, alternate, dt_s,
+            b_new):
+    """One TF step (TFEngine._step): the EEC on its own frame, N2 then N1 lagging their targets
+    (Eq. 19), the metal's lag, the outputs. b_old: the state's buffer (its schedules, when
+    has_b); b_new: the new state's (schedules and outputs). Returns the new state's scalars."""
+    n1d, n2d = f[K.F_N1D], f[K.F_N2D]
+    elapsed = elapsed + dt_s
+    th = t2 / T_SL_DEGR
+    rth = math.sqrt(th)
+    if elapsed >= c[C_SAMPLE] - 1e-9:                # the EEC on its own frame
+        n1 = n1c * rth * n1d / 100.0
+        n2 = n2c * rth * n2d / 100.0
+        wf, ru, trim = control_step(c, lever, on_ground, approach, mach, pamb, t2, sensed,
+                                    alternate, elapsed, n1, n2, n1dot, n2dot, p3, egt, ru, trim,
+                                    n1d, n2d)
+        elapsed = 0.0
+    de = p2 / P_SL_PSIA
+    nodes = np.empty(4, dtype=np.int64)
+    weights = np.empty(4)
+    nn = K.grid_weights(alt_grid, mach_grid, f[K.F_INLET_RECOVERY], p2, pamb, nodes, weights)
+    wfc = wf / (de * rth)
+    kb, ko = bleed_frac / f[K.F_BLEED_REF], offtake_hp / f[K.F_OFFTAKE_REF]
+    b0 = b_old[B_N2:B_N2 + N_B2]
+    b1 = b_old[B_N1:B_N1 + N_B1]
+    if not has_b:
+        b0 = np.empty(N_B2)
+        b1 = np.empty(N_B1)
+        on_n2(t2tab, k2, p2n, nodes, weights, nn, n2c, kb, ko, b0)
+        K.schedules(t1tab, k1, p1n, nodes, weights, nn, n1c, b1)
+    t2c = b0[I_TAU_N2]
+    t1 = b1[4]                            # the fan's time constant at its own speed
+    # N2's rate: the fuel's departure from the steady fuel at this N2, the metal colder or
+    # hotter than steady, and the fan off its steady speed at this N2, each from the
+    # aerothermo engine's large-signal response
+    q = wfc / b0[I_WFC]
+    d = n1c / b0[I_N1C] - 1.0
+    x2n = n2c + t2c * (K.pwl(q, Q_KNOTS, b0, Q_N2DOT) + b0[I_N2DOT_TM] * (tmc - b0[I_TM])
+                       + K.pwl(d, D_KNOTS, b0, D_N2DOT))
+    n2c_new = K.lag19(n2c, x2n, x2, t2c, dt_s)
+    b2 = b_new[B_N2:B_N2 + N_B2]
+    on_n2(t2tab, k2, p2n, nodes, weights, nn, n2c_new, kb, ko, b2)
+    # N1's rate at the lagged N2 from the same responses (its small-signal part is the lag
+    # to its baseline at that N2 with its own time constant, Eq. 10)
+    q = wfc / b2[I_WFC]
+    d = n1c / b2[I_N1C] - 1.0
+    x1n = n1c + t1 * (K.pwl(q, Q_KNOTS, b2, Q_N1DOT) + b2[I_N1DOT_TM] * (tmc - b2[I_TM])
+                      + K.pwl(d, D_KNOTS, b2, D_N1DOT))
+    n1c_new = K.lag19(n1c, x1n, x1, t1, dt_s)
+    tmc_new = K.lag19(tmc, b2[I_TM], xtm, f[K.F_SOAK_TAU], dt_s)   # the metal's lag
+    n1dot = (n1c_new - n1c) * rth * n1d / 100.0 / dt_s
+    n2dot = (n2c_new - n2c) * rth * n2d / 100.0 / dt_s
+    b1n = b_new[B_N1:B_N1 + N_B1]
+    K.schedules(t1tab, k1, p1n, nodes, weights, nn, n1c_new, b1n)
+    o = b_new[B_OUT:B_OUT + K.N_OUT]
+    tf_out(v0, p2, th, de, wfc, n1c_new, n2c_new, tmc_new, b2, b1n, n1d, n2d, o)
+    o[K.O_N1DOT], o[K.O_N2DOT], o[K.O_WF] = n1dot, n2dot, wf
+    return n1c_new, n2c_new, x1n, x2n, tmc_new, b2[I_TM], wf, ru, n1dot, n2dot, elapsed, trim
 
 
 class TFEngine:
@@ -214,9 +302,6 @@ class TFEngine:
     def __init__(self, params: TFParams, at) -> None:
         self.p = params
         self.at = at                      # the aerothermo engine it was generated from
-        self._w_key, self._w = None, None
-        self._segments = {}               # (node, point) -> (row, row difference), numpy
-        self._soak_dt, self._soak = None, ()
 
     lever_default = property(lambda self: self.p.lever_default)
 
@@ -235,85 +320,38 @@ class TFEngine:
 
     # ------------------------------------------------------------- flight condition
     def _weights(self, inp: EngineInputs):
-        """The grid nodes around this flight condition with a nonzero bilinear weight:
-        ((node, weight), ...), and the node that carries all the weight or None. The last flight
-        condition's are kept."""
-        key = inp.flight
-        if key == self._w_key:
-            return self._w
-        w = self._weights_at(key)
-        self._w_key, self._w = key, w
-        return w
-
-    def _weights_at(self, fl):
+        """The grid nodes around this flight condition with a nonzero bilinear weight: (nodes,
+        weights, count) (tf.kernel.grid_weights)."""
         p = self.p
-        pr = fl.p2_psia / p.inlet_recovery / fl.pamb_psia
-        mach = math.sqrt(max(5.0 * (pr ** (2.0 / 7.0) - 1.0), 0.0)) if pr > 1.0 else 0.0
-        r = fl.pamb_psia / P_SL_PSIA
-        alt = (1.0 - r ** 0.190263) / 6.87559e-6 if r > 0.2234 else \
-            36089.24 + math.log(0.2234 / r) / 4.80634e-5
-        ia, fa = _seg(p.alt_ft, alt)
-        fa = 0.0 if fa < 0.0 else 1.0 if fa > 1.0 else fa
-        im, fm = _seg(p.mach, mach)
-        fm = 0.0 if fm < 0.0 else 1.0 if fm > 1.0 else fm
-        nm = len(p.mach)
-        k = ia * nm + im
-        pairs = ((k, (1 - fa) * (1 - fm)), (k + 1, (1 - fa) * fm), (k + nm, fa * (1 - fm)),
-                 (k + nm + 1, fa * fm))
-        ones = [k for k, wt in pairs if wt == 1.0]     # on a grid node: its schedules alone
-        return tuple(q for q in pairs if q[1] != 0.0), (ones[0] if ones else None)
+        nodes, weights = np.empty(4, dtype=np.int64), np.empty(4)
+        n = K.grid_weights(p.grid_alt, p.grid_mach, p.inlet_recovery, float(inp.flight.p2_psia),
+                           float(inp.flight.pamb_psia), nodes, weights)
+        return nodes, weights, n
 
     def _on_n2(self, w, n2c, kb: float = 0.0, ko: float = 0.0):
         """Everything scheduled on corrected N2 (ON_N2 order): time constants, steady N1, fuel,
-        EGT, P3, metal temperature and the large-signal response groups: each node's rows around
-        n2c, interpolated and blended over the flight condition's nodes in one numpy product.
-        With customer bleed (kb of BLEED_REF_FRAC) or offtake (ko of OFFTAKE_REF_HP), the steady
-        N1, fuel, EGT and P3 carry their offsets (AIR4548B 4.5.1.3) and I_FG_OFF the gross
-        thrust's."""
-        pairs, k1 = w
-        t = self.p.table_n2
-        if k1 is not None:                  # on a grid node: its segment's start and slope
-            i, f = _seg(self.p.knots_n2[k1], n2c)
-            seg = self._segments.get((k1, i))
-            if seg is None:
-                seg = self._segments[(k1, i)] = (t[k1, i], t[k1, i + 1] - t[k1, i])
-            b = (seg[0] + f * seg[1]).tolist()
-        else:
-            b = self._blended(pairs, self.p.knots_n2, n2c, self.p.table_n2_flat,
-                              self.p.table_n2_points)
-        if kb or ko:
-            b[I_N1C] += kb * b[I_B_N1C] + ko * b[I_O_N1C]
-            b[I_WFC] += kb * b[I_B_WFC] + ko * b[I_O_WFC]
-            b[I_EGT] += kb * b[I_B_EGT] + ko * b[I_O_EGT]
-            b[I_P3] += kb * b[I_B_P3] + ko * b[I_O_P3]
-            b[I_FG_OFF] = kb * b[I_B_FG] + ko * b[I_O_FG]
-        return b
+        EGT, P3, metal temperature and the large-signal response groups, each weighted node's
+        rows around n2c interpolated and blended; with customer bleed (kb of BLEED_REF_FRAC) or
+        offtake (ko of OFFTAKE_REF_HP), the steady N1, fuel, EGT and P3 carry their offsets
+        (AIR4548B 4.5.1.3) and I_FG_OFF the gross thrust's."""
+        p = self.p
+        out = np.empty(N_B2)
+        on_n2(p.table_n2, p.knots_n2_padded, p.points_n2, w[0], w[1], w[2], float(n2c),
+              float(kb), float(ko), out)
+        return out
 
     def _on_n1(self, w, n1c):
         """Scheduled on corrected N1 (ON_N1 order): gross thrusts, airflow, its core share, the
-        fan's time constant: on a grid node from its rows, else blended as _on_n2 does."""
-        pairs, k1 = w
-        if k1 is not None:
-            i, f = _seg(self.p.knots_n1[k1], n1c)
-            r0, r1 = self.p.rows_n1[k1][i], self.p.rows_n1[k1][i + 1]
-            return [a + f * (b - a) for a, b in zip(r0, r1)]
-        return self._blended(pairs, self.p.knots_n1, n1c, self.p.table_n1_flat,
-                             self.p.table_n1_points)
-
-    @staticmethod
-    def _blended(pairs, knots, x, flat, n_points):
-        """Each weighted node's row pair around x on its own knots, interpolated and summed in
-        one numpy product (flat: [node x point, value], n_points per node)."""
-        rows, cs = [], []
-        for k, wt in pairs:
-            i, f = _seg(knots[k], x)
-            rows += (k * n_points + i, k * n_points + i + 1)
-            cs += (wt * (1.0 - f), wt * f)
-        return (np.array(cs) @ flat[rows]).tolist()
+        fan's time constant."""
+        p = self.p
+        out = np.empty(N_B1)
+        K.schedules(p.table_n1, p.knots_n1_padded, p.points_n1, w[0], w[1], w[2], float(n1c),
+                    out)
+        return out
 
     def _n2_at_fuel(self, w, wfc):
         n2 = 0.0
-        for k, wt in w[0]:
+        for k, wt in zip(w[0][:w[2]].tolist(), w[1][:w[2]].tolist()):
             c = self.p.nodes[k]
             i, f = _seg(c.wfc, wfc)
             n2 += wt * _at(c.n2c, i, f)
@@ -369,9 +407,16 @@ class TFEngine:
         n1c = x1 if n1c is None else n1c
         tmc = b2[I_TM] if tmc is None else tmc
         b1 = self._on_n1(w, n1c)
-        out = self._out(inp, th, de, wfc, wf_pph, n1c, n2c, 0.0, 0.0, tmc, b2, b1)
+        buf = np.empty(N_BUF)
+        buf[B_N2:B_N2 + N_B2], buf[B_N1:B_N1 + N_B1] = b2, b1
+        o = buf[B_OUT:]
+        tf_out(fl.v0_ft_s, fl.p2_psia, th, de, wfc, n1c, n2c, tmc, b2, b1,
+               self.p.n1_design_rpm, self.p.n2_design_rpm, o)
+        o[K.O_N1DOT] = o[K.O_N2DOT] = 0.0
+        o[K.O_WF] = wf_pph
+        out = self._outputs(buf, inp.command.lever)
         s = TFState(n1c, n2c, x1, x2, tmc, b2[I_TM], wf_pph, wf_pph / out.p3_psia, 0.0, 0.0,
-                    out.p3_psia, out.t45_degR, 0.0, out, b2, b1)
+                    out.p3_psia, out.t45_degR, 0.0, out, buf)
         return s, out
 
     def step(self, s: TFState, inp: EngineInputs, dt_s: float):
@@ -386,98 +431,29 @@ class TFEngine:
         return self._step(s, inp, dt_s)
 
     def _step(self, s: TFState, inp: EngineInputs, dt_s: float):
+        """The kernel tf_step (the EEC, N2 and N1 lagging their targets, the metal, outputs)."""
         p = self.p
-        c = p.control
-        elapsed = s.ctrl_elapsed_s + dt_s
-        wf, ru, trim = s.wf_pph, s.ctrl_ru, s.ctrl_trim
-        fl, ld = inp.flight, inp.loads
-        th = fl.t2_degR / T_SL_DEGR
-        rth = math.sqrt(th)
-        if elapsed >= c.sample_period_s - 1e-9:                # the EEC on its own frame
-            n1 = s.n1c * rth * p.n1_design_rpm / 100.0
-            n2 = s.n2c * rth * p.n2_design_rpm / 100.0
-            wf, ru, trim = c.step(inp, elapsed, n1, n2, s.n1dot_rpm_s, s.n2dot_rpm_s,
-                                  s.p3_psia, s.egt_degR, ru, trim, p.n1_design_rpm,
-                                  p.n2_design_rpm)
-            elapsed = 0.0
-        de = fl.p2_psia / P_SL_PSIA
-        w = self._weights(inp)
-        wfc = wf / (de * rth)
-        # N2 lags a target: its speed plus the rate that the fuel's departure from the steady fuel
-        # at that speed gives it (the aerothermo model's rates at FUEL_RATIOS times the steady
-        # fuel, speeds held) times its time constant: for small departures the baseline at the
-        # fuel flow (Eq. 9's lag), for the large ones of a slam the aerothermo acceleration.
-        # N1 lags its baseline at the lagged N2 (Eq. 10). Eq. 19 discretises both lags; N2's time
-        # constant is scheduled on corrected N2 (the match parameter), N1's on corrected N1.
-        # the schedules at the state's speeds come with the state (evaluated when it was made, at
-        # that step's flight condition: at most one frame old)
-        kb, ko = ld.bleed_frac / BLEED_REF_FRAC, ld.offtake_hp / OFFTAKE_REF_HP
-        b0 = s.b_n2 or self._on_n2(w, s.n2c, kb, ko)
-        t2 = b0[I_TAU_N2]
-        b1 = s.b_n1 or self._on_n1(w, s.n1c)   # the fan's time constant at its own speed
-        t1 = b1[4]
-        # N2's rate: the fuel's departure from the steady fuel at this N2, the metal colder or
-        # hotter than steady, and the fan off its steady speed at this N2, each from the
-        # aerothermo engine's large-signal response (speeds and fuel held: additive to within a
-        # few per cent of the rate in a slam)
-        q = wfc / b0[I_WFC]
-        d = s.n1c / b0[I_N1C] - 1.0
-        x2 = s.n2c + t2 * (_pwl(q, Q_KNOTS, b0, Q_N2DOT) + b0[I_N2DOT_TM] * (s.tmc - b0[I_TM])
-                           + _pwl(d, D_KNOTS, b0, D_N2DOT))
-        n2c = lag19(s.n2c, x2, s.x2, t2, dt_s)
-        b2 = self._on_n2(w, n2c, kb, ko)
-        # N1's rate at the lagged N2 from the same responses (its small-signal part is the lag
-        # to its baseline at that N2 with its own time constant, Eq. 10)
-        q = wfc / b2[I_WFC]
-        d = s.n1c / b2[I_N1C] - 1.0
-        x1 = s.n1c + t1 * (_pwl(q, Q_KNOTS, b2, Q_N1DOT) + b2[I_N1DOT_TM] * (s.tmc - b2[I_TM])
-                           + _pwl(d, D_KNOTS, b2, D_N1DOT))
-        n1c = lag19(s.n1c, x1, s.x1, t1, dt_s)
-        if dt_s != self._soak_dt:            # the metal's lag: a fixed time constant
-            e = math.exp(-dt_s / p.soak_tau_s)
-            c = p.soak_tau_s / dt_s * (1.0 - e)
-            self._soak_dt, self._soak = dt_s, (e, 1.0 - c, c - e)
-        e, k1, k0 = self._soak
-        tmc = s.tmc * e + b2[I_TM] * k1 + s.xtm * k0     # lag19 with its coefficients kept
-        n1dot = (n1c - s.n1c) * rth * p.n1_design_rpm / 100.0 / dt_s
-        n2dot = (n2c - s.n2c) * rth * p.n2_design_rpm / 100.0 / dt_s
-        b1n = self._on_n1(w, n1c)
-        out = self._out(inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1n)
-        new = TFState(n1c, n2c, x1, x2, tmc, b2[I_TM], wf, ru, n1dot, n2dot, out.p3_psia,
-                      out.t45_degR, elapsed, out, b2, b1n, trim)
+        fl, ld, c, sn, fa = inp.flight, inp.loads, inp.command, inp.sensed, inp.faults
+        b = np.empty(N_BUF)
+        (n1c, n2c, x1, x2, tmc, xtm, wf, ru, n1dot, n2dot, elapsed, trim) = tf_step(
+            p.table_n2, p.knots_n2_padded, p.points_n2, p.table_n1, p.knots_n1_padded,
+            p.points_n1, p.grid_alt, p.grid_mach, p.scalars, p.control.packed, s.n1c, s.n2c,
+            s.x1, s.x2, s.tmc, s.xtm, s.wf_pph, s.ctrl_ru, s.n1dot_rpm_s, s.n2dot_rpm_s,
+            s.p3_psia, s.egt_degR, s.ctrl_elapsed_s, s.ctrl_trim,
+            s.b if s.b is not None else b, s.b is not None, fl.p2_psia, fl.t2_degR,
+            fl.pamb_psia, fl.v0_ft_s, fl.mach, ld.bleed_frac, ld.offtake_hp, float(c.lever),
+            bool(c.on_ground), bool(c.approach),
+            TRUE_SENSED if sn is TRUE_SENSORS else sensed_vector(sn),
+            fa is not NO_FAULTS and fa.n1_control_lost, dt_s, b)
+        out = self._outputs(b, c.lever)
+        new = tuple.__new__(TFState, (n1c, n2c, x1, x2, tmc, xtm, wf, ru, n1dot, n2dot,
+                                      out.p3_psia, out.t45_degR, elapsed, out, b, trim))
         return new, out
 
-    def _out(self, inp, th, de, wfc, wf, n1c, n2c, n1dot, n2dot, tmc, b2, b1):
-        p = self.p
-        fc, fb, w2c, cf = b1[:4]
-        fc += b2[I_FG_OFF]                # the subsystems' offset (b2's steady values carry theirs)
-        # fuel over the steady fuel here, the fan off its steady speed here: where on their
-        # knots (shared by the three outputs' response groups)
-        iq, fq = _knot(wfc / b2[I_WFC], Q_KNOTS)
-        jd, fd = _knot(n1c / b2[I_N1C] - 1.0, D_KNOTS)
-        dtm = tmc - b2[I_TM]                  # metal hotter than steady here: more thrust
-        a, b = b2[Q_DFG + iq], b2[D_DFG + jd]
-        dfg = a + fq * (b2[Q_DFG + iq + 1] - a) + b + fd * (b2[D_DFG + jd + 1] - b) \
-            + b2[I_DFG_TM] * dtm
-        a, b = b2[Q_DEGT + iq], b2[D_DEGT + jd]
-        degt = a + fq * (b2[Q_DEGT + iq + 1] - a) + b + fd * (b2[D_DEGT + jd + 1] - b) \
-            + b2[I_EGT_TM] * dtm
-        a, b = b2[Q_DP3 + iq], b2[D_DP3 + jd]
-        dp3 = a + fq * (b2[Q_DP3 + iq + 1] - a) + b + fd * (b2[D_DP3 + jd + 1] - b) \
-            + b2[I_DP3_TM] * dtm
-        # net thrust: gross (the direct part of its response rides on the core) less the ram
-        # drag of the airflow, computed, not tabulated (a small difference of large numbers)
-        fl = inp.flight
-        ram = w2c * de / math.sqrt(th) * fl.v0_ft_s / G_LBM_FT_PER_LBF_S2
-        f_core = (fc + dfg) * de - ram * cf
-        f_byp = fb * de - ram * (1.0 - cf)
-        rth = math.sqrt(th)
-        p3 = (b2[I_P3] + dp3) * de
-        return TFOutputs(
-            inp.command.lever, "run", n1c * rth * p.n1_design_rpm / 100.0,
-            n2c * rth * p.n2_design_rpm / 100.0, n1c * rth, n2c * rth, n1dot, n2dot, wf, p3,
-            (b2[I_EGT] + degt) * th, f_core, f_byp, f_core + f_byp, tmc * th, False, False, True,
-            p3 / fl.p2_psia, w2c * de / rth * (1.0 - cf), w2c * de / rth * cf)
+    @staticmethod
+    def _outputs(b, lever) -> TFOutputs:
+        o = b[B_OUT:].tolist()
+        return tuple.__new__(TFOutputs, (lever, "run", *o[:13], False, False, True, *o[13:]))
 
 
 def _pad(nodes, names):
@@ -554,13 +530,23 @@ def _engine(at, provenance, alts, machs, nodes) -> TFEngine:
         name=ap.name + " (transfer-function model)", native_dt_s=ap.native_dt_s,
         inlet_recovery=ap.inlet_recovery, alt_ft=alts, mach=machs,
         nodes=tuple(nodes),
-        table_n2=table, table_n2_flat=table.reshape(-1, len(ON_N2)),
-        table_n2_points=table.shape[1], table_n1_flat=table1.reshape(-1, len(ON_N1)),
-        table_n1_points=table1.shape[1], knots_n2=tuple(c.n2c for c in nodes),
+        table_n2=table, table_n1=table1, knots_n2=tuple(c.n2c for c in nodes),
         knots_n1=tuple(c.n1c for c in nodes),
-        rows_n1=tuple(tuple(zip(*(getattr(c, f) for f in ON_N1))) for c in nodes),
         control=ap.control, n1_design_rpm=ap.n1_design_rpm, n2_design_rpm=ap.n2_design_rpm,
         lever_default=ap.lever_default, input_ranges=ap.input_ranges,
         bleed_max_frac=ap.bleed_max_frac, offtake_max_hp=ap.offtake_max_hp, soak_tau_s=soak_tau,
-        provenance=provenance)
+        provenance=provenance,
+        knots_n2_padded=_padded(tuple(c.n2c for c in nodes)),
+        knots_n1_padded=_padded(tuple(c.n1c for c in nodes)),
+        points_n2=np.array([len(c.n2c) for c in nodes], dtype=np.int64),
+        points_n1=np.array([len(c.n1c) for c in nodes], dtype=np.int64),
+        grid_alt=np.array(alts, dtype=np.float64), grid_mach=np.array(machs, dtype=np.float64),
+        scalars=np.array([ap.inlet_recovery, ap.n1_design_rpm, ap.n2_design_rpm, soak_tau,
+                          BLEED_REF_FRAC, OFFTAKE_REF_HP], dtype=np.float64))
     return TFEngine(params, at)
+
+
+def _padded(rows) -> np.ndarray:
+    """Rows of different lengths as one array, each padded with its last value."""
+    n = max(len(r) for r in rows)
+    return np.array([tuple(r) + (r[-1],) * (n - len(r)) for r in rows], dtype=np.float64)
