@@ -18,8 +18,18 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
+# the commands that run no engine (nothing to compile)
+NO_KERNELS = ("view", "instructor")
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.command not in NO_KERNELS:
+        from .cycle import turbofan_kernel, turbojet_kernel   # every module with kernels
+        from .jit import announce
+        from .tf import model
+        assert turbofan_kernel and turbojet_kernel and model
+        announce(lambda m: print(m, file=sys.stderr, flush=True))
     return args.func(args)
 
 

@@ -29,6 +29,12 @@ def add_parser(sub) -> None:
                     help="scale of the regime scenarios' durations (default 1: a 70 s start, "
                          "a 60 s rundown, a 40 s windmill; smaller for a quick check)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--no-startup", action="store_true", dest="no_startup",
+                    help="leave out the start-up figures (a first run's compile into a fresh "
+                         "cache, about a minute, and a later run's load)")
+    ap.add_argument("--no-main-job", action="store_true", dest="no_main_job",
+                    help="leave out the main job's real-time factor (it flies the README's "
+                         "main job, about 40 s)")
     ap.set_defaults(func=main)
 
 
@@ -328,6 +334,73 @@ def systems_cost(steps: int, repeats: int) -> dict:
             "systems_us": statistics.median(us) - statistics.median(base)}
 
 
+MAIN_JOB = "b747p_cold_start_takeoff.xml"     # the README's main job (scripts/dev.py run)
+
+
+def _main_job():
+    """The main job's runscript in a source checkout (an installed package has no scripts/)."""
+    from ..paths import source_root
+    root = source_root()
+    return None if root is None else root / "scripts" / MAIN_JOB
+
+
+def main_job_realtime() -> dict:
+    """The README's main job flown as `fly` flies it (recording to Rerun at its default rate, to
+    a temporary file): simulated seconds, wall seconds and their ratio."""
+    import tempfile
+    from pathlib import Path
+    from ..app import Flight, FlightOptions
+    from ..telemetry import RecordingSink
+    script = _main_job()
+    if script is None:
+        return {}
+    with tempfile.TemporaryDirectory() as tmp:
+        flight = Flight.open(script, FlightOptions(report=lambda m: None, warn=lambda m: None))
+        flight.add_sink(RecordingSink(Path(tmp) / "main.rrd", flight.prop.n))
+        t0 = time.perf_counter()
+        flight.run()
+        wall = time.perf_counter() - t0
+        sim = flight.t_s
+        flight.close()
+    return {"sim_s": sim, "wall_s": wall, "realtime_factor": sim / wall}
+
+
+def startup() -> dict:
+    """Seconds from the command to the main job's first frame (`fly`'s "flying" line): with a
+    fresh kernel cache (NUMBA_CACHE_DIR: everything compiled, the first run on a machine) and
+    again with that cache filled (a later run)."""
+    import re
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+    script = _main_job()
+    if script is None:
+        return {}
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, NUMBA_CACHE_DIR=str(Path(tmp) / "numba"))
+        for key in ("first_run_s", "later_run_s"):
+            t0 = time.perf_counter()
+            proc = subprocess.Popen([sys.executable, "-m", "plugin", "fly", str(script),
+                                     "--no-rerun"], cwd=tmp, env=env, stdout=subprocess.DEVNULL,
+                                    stderr=subprocess.PIPE, text=True)
+            said = False
+            try:
+                for line in proc.stderr:
+                    said = said or "compiling the engine kernels" in line
+                    m = re.search(r"flying: first frame ([0-9.]+) s", line)
+                    if m:
+                        out[key] = float(m.group(1))
+                        out[key.replace("_s", "_wall_s")] = time.perf_counter() - t0
+                        break
+            finally:
+                proc.kill()
+                proc.wait()
+            out[key.replace("_s", "_said_compiling")] = said
+    return out
+
+
 def main(args) -> int:
     repeats = max(3, args.repeats)
     stock = statistics.median(stock_b747_step(args.steps * 4, repeats))
@@ -364,6 +437,10 @@ def main(args) -> int:
               "recording_overhead_pct": 100.0 * (frame_rec / frame - 1.0),
               "engine_step_us": engines, "engine_details": infos,
               "systems_four_engines_us": systems_cost(args.steps, repeats)}
+    if not args.no_main_job:
+        result["main_job"] = main_job_realtime()
+    if not args.no_startup:
+        result["startup"] = startup()
     if args.json:
         print(json.dumps(result))
     else:
@@ -372,44 +449,48 @@ def main(args) -> int:
 
 
 def print_table(result: dict) -> None:
-    """The readable form of bench's result, with the ratios to the stock JSBSim step."""
+    """The readable form of bench's result: every figure with its ratio to the stock JSBSim
+    B747 step measured in the same run."""
     stock = result["jsbsim_b747_step_us"]
+
+    def x(v: float) -> str:
+        return f"{v:8.1f} us {v / stock:6.1f} x"
     frame, frame_tf = result["frame_us"]["aerothermo"], result["frame_us"]["tf"]
     frame_rec = result["frame_recording_us"]
     infos, regimes = result["engine_details"], result["engine_regime_step_us"]
-    print(f"machine: {result['machine']} (medians of {result['repeats']} repeats, one run)")
-    print(f"  stock JSBSim B747 step (four built-in engines): {stock:8.1f} us   1.0 x")
-    print(f"  B747P frame, four cf6-class aerothermo engines: {frame:8.1f} us "
-          f"{frame / stock:6.1f} x")
-    print(f"  the same, recording to Rerun (30 Hz):            {frame_rec:8.1f} us "
-          f"{frame_rec / stock:6.1f} x   ({result['recording_overhead_pct']:+.1f} %; the host's "
-          "noise is about 10 %)")
-    print(f"  B747P frame, four cf6-class TF engines:          {frame_tf:8.1f} us "
-          f"{frame_tf / stock:6.1f} x")
+    print(f"machine: {result['machine']} (medians of {result['repeats']} repeats, one run; "
+          "x: the ratio to the stock JSBSim step below)")
+    print(f"  stock JSBSim B747 step (four built-in engines):  {x(stock)}")
+    print(f"  B747P frame, four cf6-class aerothermo engines:  {x(frame)}")
+    for model, lay in result["frame_layers_us"].items():
+        own = lay["bridge"] + lay["engines"] + lay["rest"]
+        print(f"    {model:10s} the plug-in's frame without JSBSim's step (bridge {lay['bridge']:.1f}"
+              f" + engines {lay['engines']:.1f} + rest {lay['rest']:.1f}, layer medians): "
+              f"{x(own)}; JSBSim's step in the frame {lay['jsbsim']:.1f} us")
+    print(f"  the same, recording to Rerun (30 Hz):            {x(frame_rec)}   "
+          f"({result['recording_overhead_pct']:+.1f} %; the host's noise is about 10 %)")
+    print(f"  B747P frame, four cf6-class TF engines:          {x(frame_tf)}")
     fm = result["frame_malfunctions_us"]
     lm, la = result["frame_malfunctions_layers_us"], result["frame_layers_us"]["aerothermo"]
-    print(f"  aerothermo frame with malfunctions active:       {fm:8.1f} us {fm / stock:6.1f} x"
+    print(f"  aerothermo frame with malfunctions active:       {x(fm)}"
           f"   ({fm - frame:+.1f} us; engines layer {lm['engines'] - la['engines']:+.1f} us: "
           + ", ".join(f"engine {i} {m} {v:g}" for i, m, v in result["malfunctions"]) + ")")
-    for model, lay in result["frame_layers_us"].items():
-        print(f"    {model} frame per layer (medians, us): " + ", ".join(
-            f"{k} {v:.1f}" for k, v in lay.items())
-            + f"; sum of the plug-in's layer medians {lay['bridge'] + lay['engines'] + lay['rest']:.1f}")
     for model in ("aerothermo", "tf"):
         idle, fl = (result["instructor_link"][f"{model}/{k}"] for k in ("idle", "flood"))
         base = result["frame_us"][model]
         print(f"  {model} frame with the instructor's link open: idle {idle['frame_us']:.1f} us "
-              f"(link {idle['layers_us']['link']:.1f} us, {idle['frame_us'] / base:.2f} x the "
-              f"frame without it); under a flood {fl['frame_us']:.1f} us (link "
+              f"({idle['frame_us'] / stock:.1f} x; link {idle['layers_us']['link']:.1f} us, "
+              f"{idle['frame_us'] / base:.2f} x the frame without it); under a flood "
+              f"{fl['frame_us']:.1f} us ({fl['frame_us'] / stock:.1f} x; link "
               f"{fl['layers_us']['link']:.1f} us, {fl['frame_us'] / idle['frame_us']:.2f} x idle; "
               f"{fl['layers_us']['datagrams']} datagrams read, {fl['layers_us']['refused']} "
               "commands refused)")
     sc = result["systems_four_engines_us"]
-    print(f"  systems and indications of four engines: {sc['systems_us']:8.1f} us "
-          f"{sc['systems_us'] / stock:6.1f} x   (installed step {sc['four_engines_us']:.1f} us "
-          f"less the model calls {sc['model_call_us']:.1f} us)")
+    print(f"  systems and indications of four engines:         {x(sc['systems_us'])}   "
+          f"(installed step {sc['four_engines_us']:.1f} us less the model calls "
+          f"{sc['model_call_us']:.1f} us)")
     for k, v in result["engine_step_us"].items():
-        print(f"  {k} engine step alone:{'':>{21 - len(k)}} {v:8.1f} us {v / stock:6.1f} x")
+        print(f"  {k} engine step alone:{'':>{25 - len(k)}} {x(v)}")
     steps = result["engine_step_us"]
     print(f"  cf6-class TF step / aerothermo step: "
           f"{100.0 * steps['cf6-class/tf'] / steps['cf6-class/aerothermo']:.1f} %")
@@ -419,7 +500,18 @@ def print_table(result: dict) -> None:
           f"step); continuity residual median {d['residual_median']:.1e}, 99th percentile "
           f"{d['residual_p99']:.1e}, max {d['residual_max']:.1e}")
     for name, per in regimes.items():
-        print(f"  {name} per regime (us/step): " + ", ".join(
-            f"{ph} {v:.0f}" for ph, v in sorted(per.items(), key=lambda kv: kv[0])))
+        print(f"  {name} per regime (us/step, x): " + ", ".join(
+            f"{ph} {v:.0f} ({v / stock:.1f} x)" for ph, v in sorted(per.items(),
+                                                                 key=lambda kv: kv[0])))
     print(f"  steady-state initialization: gexx {infos['gexx']['init_ms']:.1f} ms, cf6-class "
           f"{d['init_ms']:.0f} ms")
+    mj = result.get("main_job")
+    if mj:
+        print(f"  main job ({MAIN_JOB}, recording): {mj['sim_s']:.0f} s flown in "
+              f"{mj['wall_s']:.1f} s wall: {mj['realtime_factor']:.1f} x real time")
+    st = result.get("startup")
+    if st:
+        print(f"  start-up of the main job, command to its first frame: first run (kernels "
+              f"compiled into a fresh cache{'' if st.get('first_run_said_compiling') else '; NOT announced'}) "
+              f"{st.get('first_run_s', float('nan')):.1f} s, later run (loaded from the cache) "
+              f"{st.get('later_run_s', float('nan')):.1f} s")

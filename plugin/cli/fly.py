@@ -139,8 +139,14 @@ class Progress:
         self.end_s = end_s
         self.next_wall = time.perf_counter() + PROGRESS_WALL_S
         self.shown = False
+        self.first = True
 
     def __call__(self, flight) -> None:
+        if self.first:              # how long the start took (loading, kernels from the cache)
+            self.first = False
+            from .. import STARTED
+            print(f"  flying: first frame {time.perf_counter() - STARTED:.1f} s after the command",
+                  file=sys.stderr, flush=True)
         if self.tty:
             if flight.frames % 1200 == 0:
                 print(f"\r  t = {flight.t_s:7.1f} s", end="", file=sys.stderr, flush=True)
