@@ -25,10 +25,10 @@ NO_KERNELS = ("view", "instructor")
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.command not in NO_KERNELS:
-        from .cycle import turbofan_kernel, turbojet_kernel   # every module with kernels
+        from .cycle import subidle_kernel, turbofan_kernel, turbojet_kernel   # every kernel
         from .jit import announce
         from .tf import model
-        assert turbofan_kernel and turbojet_kernel and model
+        assert subidle_kernel and turbofan_kernel and turbojet_kernel and model
         announce(lambda m: print(m, file=sys.stderr, flush=True))
     return args.func(args)
 

@@ -36,6 +36,7 @@ import numpy as np
 from ..config import ConfigError, open_section
 from ..interfaces import EngineInputs, engine_inputs
 from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
+from ..cycle import subidle_kernel as SK
 from ..cycle.subidle import SubIdleModel, SubIdleResult
 
 VERSION = "1"
@@ -258,9 +259,13 @@ class SubIdleTableModel:
                       c[2]:f.shape[2] - 1 + c[2], c[3]:f.shape[3] - 1 + c[3]]
         self.cell_filled = near.tolist()
         self.n_x = 2
+        self.packed = SK.pack_subidle(params)
 
-    _friction = SubIdleModel._friction
     derivatives = SubIdleModel.derivatives
+
+    def _friction(self, q_lbf_ft: float, n_rpm: float) -> float:
+        """A shaft's friction power (Btu/s): the gas path's (subidle_kernel.friction)."""
+        return SK.friction(self.packed, float(q_lbf_ft), float(n_rpm))
 
     def x_start(self):
         return (self.p.burner.eta_ref, 0.0)
