@@ -31,10 +31,15 @@ RUNS = {
     "cf6_tf": ["engine", "cf6-class", "--model", "tf", "--alt-ft", "20000", "--mach", "0.7",
                "--at", "0", "throttle=0", "bleed=0.04", "--at", "1", "throttle=1", "--at", "6",
                "throttle=0.2", "--until", "9"],
-    # a ground start from rest: the low-speed gas path on the compiled gas model and maps,
-    # then the hand-up to the running engine
+    # a ground start from rest: the low-speed gas path, then the hand-up to the running engine
     "cf6_start": ["engine", "cf6-class", "--init", "off", "--at", "0", "starter=1", "ignition=1",
                   "--at", "12", "cutoff=0", "--until", "45", "--every", "10"],
+    # the TF model's start on its sub-idle tables, and a windmill from rest at FL200
+    "cf6_tf_start": ["engine", "cf6-class", "--model", "tf", "--init", "off", "--at", "0",
+                     "starter=1", "ignition=1", "--at", "12", "cutoff=0", "--until", "50",
+                     "--every", "10"],
+    "cf6_windmill": ["engine", "cf6-class", "--alt-ft", "20000", "--mach", "0.7", "--init", "off",
+                     "--until", "20", "--every", "10"],
 }
 
 

@@ -27,7 +27,6 @@ along the speed ratio; a lookup that touches one, or that leaves the tables, fla
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from functools import lru_cache
 from pathlib import Path
 
@@ -35,6 +34,7 @@ import numpy as np
 
 from ..config import ConfigError, open_section
 from ..interfaces import EngineInputs, engine_inputs
+from ..jit import kernel
 from ..units import G_LBM_FT_PER_LBF_S2, P_SL_PSIA, T_SL_DEGR
 from ..cycle import subidle_kernel as SK
 from ..cycle.subidle import SubIdleModel, SubIdleResult
@@ -229,15 +229,89 @@ def _read_tables(path: Path, mtime_ns: int, size: int) -> Tables:
 
 
 # ------------------------------------------------------------------------------------ runtime
-def _locate(axis, v):
+@kernel
+def locate(axis, v):
     """Cell index and fraction on an axis; clamped (and reported) outside it."""
     n = len(axis)
-    i = bisect_right(axis, v) - 1
+    i = -1
+    while i + 1 < n and axis[i + 1] <= v:
+        i += 1
     if i < 0:
         return 0, 0.0, True
     if i >= n - 1:
-        return n - 2, 1.0, v > axis[-1]
+        return n - 2, 1.0, v > axis[n - 1]
     return i, (v - axis[i]) / (axis[i + 1] - axis[i]), False
+
+
+@kernel
+def lookup(values, cell_filled, a0, a1, a2, a3, ram, n2c, ratio, qc, out):
+    """Corrected outputs into out (multilinear in the four axes) and whether the lookup left the
+    tables or touched a filled point."""
+    i, fi, c0 = locate(a0, ram)
+    j, fj, c1 = locate(a1, n2c)
+    k, fk, c2 = locate(a2, ratio)
+    m, fm, c3 = locate(a3, qc)
+    for q in range(values.shape[4]):
+        v3 = np.empty((2, 2, 2))
+        for b in range(2):
+            for c in range(2):
+                for d in range(2):
+                    lo = values[i, j + b, k + c, m + d, q]
+                    v3[b, c, d] = lo + fi * (values[i + 1, j + b, k + c, m + d, q] - lo)
+        v2 = np.empty((2, 2))
+        for c in range(2):
+            for d in range(2):
+                v2[c, d] = v3[0, c, d] + fj * (v3[1, c, d] - v3[0, c, d])
+        v0 = v2[0, 0] + fk * (v2[1, 0] - v2[0, 0])
+        v1 = v2[0, 1] + fk * (v2[1, 1] - v2[0, 1])
+        out[q] = v0 + fm * (v1 - v0)
+    return c1 or (c2 and n2c > REST_PCT) or c3 or cell_filled[i, j, k, m]
+
+
+@kernel
+def table_solve(values, cell_filled, a0, a1, a2, a3, S, n1d, n2d, eta0, qpc0, n1, n2, wf_lbm_s,
+                lit, tm, p2, t2, pamb, v0, offtake_btu_s, starter_btu_s, r):
+    """SubIdleTableModel.solve: two passes through the tables (the combustion efficiency and the
+    heat soak depend on P3, T3 and the burner flow they give), the non-similar loads added;
+    the results into r (SubIdleResult's order). Returns (eta, qpc, off the tables)."""
+    b = SK.S_BURNER
+    heat, eta_ref, theta_ref, soak = S[b], S[b + 1], S[b + 2], S[b + 5]
+    th = t2 / T_SL_DEGR
+    de = p2 / P_SL_PSIA
+    rth = math.sqrt(th)
+    n2c = 100.0 * n2 / n2d / rth
+    ratio = (n1 / n1d) / (n2 / n2d)
+    ram = p2 / (pamb * S[SK.S_INLET_RECOVERY])      # free-stream total / static
+    eta, qpc = eta0, qpc0
+    pw_c, fl_c = de * rth, de / rth
+    v = np.empty(values.shape[4])
+    off = False
+    p3 = t3 = w36 = t4 = p3s = 0.0
+    for _ in range(2):
+        burnt = wf_lbm_s * eta if lit else 0.0
+        q_eff = burnt - qpc / heat
+        off = lookup(values, cell_filled, a0, a1, a2, a3, ram, n2c, ratio,
+                     q_eff / pw_c if q_eff > 0.0 else 0.0, v)
+        p3, t3, w36, t4 = v[4] * de, v[5] * th, v[6] * fl_c, v[7] * th
+        p3s = p3 if p3 > 1e-3 else 1e-3
+        if lit:
+            eta = SK.burner_efficiency(eta_ref, theta_ref, SK.burner_theta(p3s, t3, w36))
+        qpc = soak * w36 * (0.5 * (t3 + t4) - tm)
+    pw_hp_gas, pw_lp_gas, w2, w21 = v[0] * pw_c, v[1] * pw_c, v[2] * fl_c, v[3] * fl_c
+    c2, c3 = S[SK.S_HP_LOAD], S[SK.S_HP_LOAD + 1]
+    a2_, a3_ = S[SK.S_LP_LOAD], S[SK.S_LP_LOAD + 1]
+    pw_hp = pw_hp_gas - n2 * n2 * (c2 + c3 * n2) - SK.friction(S, S[SK.S_HP_FRICTION], n2) \
+        - offtake_btu_s + starter_btu_s
+    pw_lp = pw_lp_gas - n1 * n1 * (a2_ + a3_ * n1) - SK.friction(S, S[SK.S_LP_FRICTION], n1)
+    far = wf_lbm_s / w36 if w36 > 1e-9 else 0.0
+    for q in range(SK.N_R):
+        r[q] = math.nan               # what the tables do not give
+    r[0], r[1], r[2], r[5], r[6], r[7], r[8] = w2, w2 - w21, w21, p3, t3, w36, t4
+    r[12], r[16], r[17], r[18] = v[8] * th, w21, v[9] * de, v[10] * de
+    r[19], r[20], r[21] = w2 * v0 / G_LBM_FT_PER_LBF_S2, pw_lp, pw_hp
+    r[27], r[28], r[29] = qpc, far, SK.burner_theta(p3s, t3, w36) / theta_ref
+    r[30] = eta if lit else 0.0
+    return eta, qpc, off
 
 
 class SubIdleTableModel:
@@ -257,7 +331,8 @@ class SubIdleTableModel:
         for c in np.ndindex(2, 2, 2, 2):
             near |= f[c[0]:f.shape[0] - 1 + c[0], c[1]:f.shape[1] - 1 + c[1],
                       c[2]:f.shape[2] - 1 + c[2], c[3]:f.shape[3] - 1 + c[3]]
-        self.cell_filled = near.tolist()
+        self.cell_filled = near
+        self.axis_arrays = tuple(np.array(a, dtype=np.float64) for a in tables.axes)
         self.n_x = 2
         self.packed = SK.pack_subidle(params)
 
@@ -272,53 +347,22 @@ class SubIdleTableModel:
 
     def lookup(self, ram, n2c, ratio, qc):
         """Corrected outputs (a numpy row) and whether the lookup left the tables or touched a
-        filled point."""
-        ax = self.axes
-        i, fi, c0 = _locate(ax[0], ram)
-        j, fj, c1 = _locate(ax[1], n2c)
-        k, fk, c2 = _locate(ax[2], ratio)
-        m, fm, c3 = _locate(ax[3], qc)
-        cell = self.values[i:i + 2, j:j + 2, k:k + 2, m:m + 2]
-        v = cell[0] + fi * (cell[1] - cell[0])
-        v = v[0] + fj * (v[1] - v[0])
-        v = v[0] + fk * (v[1] - v[0])
-        v = v[0] + fm * (v[1] - v[0])
-        off = c1 or (c2 and n2c > REST_PCT) or c3 or self.cell_filled[i][j][k][m]
-        return v, off
+        filled point (the kernel lookup)."""
+        out = np.empty(self.values.shape[-1])
+        off = lookup(self.values, self.cell_filled, *self.axis_arrays, float(ram), float(n2c),
+                     float(ratio), float(qc), out)
+        return out, bool(off)
 
     def solve(self, x0, n1, n2, wf_lbm_s, lit, tm, inp: EngineInputs, offtake_btu_s,
               starter_btu_s):
-        p = self.p
-        b = p.burner
+        """The tables' gas path at these speeds, fuel and metal temperature (the kernel
+        table_solve): ((eta, qpc) for the next step, the results, not off the tables)."""
         fl = inp.flight
-        th = fl.t2_degR / T_SL_DEGR
-        de = fl.p2_psia / P_SL_PSIA
-        rth = math.sqrt(th)
-        n2c = 100.0 * n2 / self.n2d / rth
-        ratio = (n1 / self.n1d) / (n2 / self.n2d)
-        ram = fl.p2_psia / (fl.pamb_psia * p.inlet_recovery)     # free-stream total / static
         eta, qpc = x0 if len(x0) == 2 else self.x_start()
-        pw_c, fl_c = de * rth, de / rth
-        for _ in range(2):
-            burnt = wf_lbm_s * eta if lit else 0.0
-            q_eff = burnt - qpc / b.heat_btu_lbm
-            v, off = self.lookup(ram, n2c, ratio, q_eff / pw_c if q_eff > 0.0 else 0.0)
-            p3, t3, w36, t4 = v[4] * de, v[5] * th, v[6] * fl_c, v[7] * th
-            p3s = p3 if p3 > 1e-3 else 1e-3
-            eta = b.efficiency(p3s, t3, w36) if lit else eta
-            qpc = b.soak_h_gain * w36 * (0.5 * (t3 + t4) - tm)
-        pw_hp_gas, pw_lp_gas, w2, w21 = v[0] * pw_c, v[1] * pw_c, v[2] * fl_c, v[3] * fl_c
-        c2, c3 = p.hp_load
-        a2, a3 = p.lp_load
-        pw_hp = pw_hp_gas - n2 * n2 * (c2 + c3 * n2) - self._friction(p.hp_friction_lbf_ft, n2) \
-            - offtake_btu_s + starter_btu_s
-        pw_lp = pw_lp_gas - n1 * n1 * (a2 + a3 * n1) - self._friction(p.lp_friction_lbf_ft, n1)
-        w13 = w2 - w21
-        far = wf_lbm_s / w36 if w36 > 1e-9 else 0.0
-        nan = math.nan
-        r = SubIdleResult(w2, w13, w21, nan, nan, p3, t3, w36, t4, nan, nan, nan, v[8] * th, nan,
-                          nan, nan, w21, v[9] * de, v[10] * de,
-                          w2 * fl.v0_ft_s / G_LBM_FT_PER_LBF_S2, pw_lp, pw_hp, nan, nan, nan,
-                          nan, nan, qpc, far, b.theta(p3s, t3, w36) / b.theta_ref,
-                          eta if lit else 0.0)
-        return (eta, qpc), r, not off
+        r = np.empty(SK.N_R)
+        eta, qpc, off = table_solve(self.values, self.cell_filled, *self.axis_arrays,
+                                    self.packed, self.n1d, self.n2d, float(eta), float(qpc),
+                                    float(n1), float(n2), float(wf_lbm_s), bool(lit), float(tm),
+                                    fl.p2_psia, fl.t2_degR, fl.pamb_psia, fl.v0_ft_s,
+                                    float(offtake_btu_s), float(starter_btu_s), r)
+        return (eta, qpc), tuple.__new__(SubIdleResult, r.tolist()), not off
