@@ -89,8 +89,10 @@ def test_readme_first_command_runs_the_main_job(tmp_path):
 @pytest.mark.slow
 def test_bench_reports_medians_and_machine():
     import json
-    proc = cli("bench", "--repeats", "3", "--steps", "100", "--regime-s", "0.6", "--json")
+    proc = cli("bench", "--repeats", "3", "--steps", "100", "--regime-s", "0.6", "--json",
+               "--no-startup", "--no-main-job")
     r = json.loads(proc.stdout)
+    assert "startup" not in r and "main_job" not in r
     assert r["machine"] and r["repeats"] == 3
     assert r["jsbsim_b747_step_us"] > 0 and r["frame_us"]["aerothermo"] > 0
     assert set(r["engine_step_us"]) == {"gexx/aerothermo", "cf6-class/aerothermo", "cf6-class/tf"}
@@ -114,7 +116,20 @@ def test_bench_reports_medians_and_machine():
     table = buf.getvalue()
     assert "machine:" in table and "stock JSBSim B747 step" in table and " x" in table
     assert "four cf6-class TF engines" in table and "per regime" in table
-    assert "TF step / aerothermo step" in table and "frame per layer" in table
+    assert "TF step / aerothermo step" in table and "frame without JSBSim's step" in table
+    # every figure in microseconds carries its ratio to the JSBSim step
+    lines = [ln for ln in table.splitlines() if " us " in ln and "per layer" not in ln]
+    assert lines and all(" x" in ln for ln in lines), lines
+
+
+@pytest.mark.slow
+def test_bench_start_up_compiles_once_then_loads():
+    """bench's start-up figures: the main job into a fresh kernel cache says it compiles, and a
+    second run, loading that cache, reaches its first frame sooner."""
+    from plugin.cli.bench import startup
+    st = startup()
+    assert st["first_run_said_compiling"] and not st["later_run_said_compiling"], st
+    assert 0.0 < st["later_run_s"] < st["first_run_s"], st
 
 
 @pytest.mark.slow

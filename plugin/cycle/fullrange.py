@@ -297,17 +297,20 @@ class FullRangeEngine:
                            dt_s: float):
         """The running engine's step under faults: the transitions with both speeds; a step
         that the full model cannot balance (off its maps, held where it was) with a spool below
-        its ground-idle speed (a seizing spool) hands the engine down to the low-speed regime,
-        which runs anywhere."""
+        its ground-idle speed, or with a drag torque on a spool (a seizing spool), hands the
+        engine down to the low-speed regime, which runs anywhere."""
         n1, n2 = self.ad.speeds(s.full)
         ph = transitions(self._limits, s, inp, n2, n2_down, 0.0, 0.0, dt_s, n1)
         if ph is not RUNNING:
             return self._low_step(self._to_low(s, inp, ph), inp, dt_s)
         fs, out = self.full.step(s.full, inp, dt_s)
         a = self.anchor
-        if out.off_map and (n2 < a["n2_idle_rpm"] or n1 < a["n1_idle_rpm"]) \
-                and self.ad.speeds(fs) == (n1, n2):
-            # the full model cannot go on from here (no N2 is enough for it)
+        fa = inp.faults
+        if out.off_map and self.ad.speeds(fs) == (n1, n2) and (
+                n2 < a["n2_idle_rpm"] or n1 < a["n1_idle_rpm"]
+                or fa.lp_drag_lbf_ft > 0.0 or fa.hp_drag_lbf_ft > 0.0):
+            # the full model cannot go on from here (no N2 is enough for it, or a seizing
+            # spool's drag leaves it no balance even above idle: held, it would never slow)
             ph = transitions(self._limits, s, inp, n2, math.inf, 0.0, 0.0, dt_s, n1)
             return self._low_step(self._to_low(s, inp, ph), inp, dt_s)
         if s.blend or s.blend_from:
