@@ -96,6 +96,9 @@ def test_bench_reports_medians_and_machine():
     assert r["machine"] and r["repeats"] == 3
     assert r["jsbsim_b747_step_us"] > 0 and r["frame_us"]["aerothermo"] > 0
     assert set(r["engine_step_us"]) == {"gexx/aerothermo", "cf6-class/aerothermo", "cf6-class/tf"}
+    # the compiled step kernels alone: all three, each cheaper than its model's whole step
+    assert set(r["engine_kernel_us"]) == set(r["engine_step_us"])
+    assert all(0 < r["engine_kernel_us"][k] < r["engine_step_us"][k] for k in r["engine_step_us"])
     assert r["frame_us"]["tf"] > 0
     for model in ("aerothermo", "tf"):           # fly's own frame, split per layer
         lay = r["frame_layers_us"][model]

@@ -99,6 +99,54 @@ def engine_alone(name: str, steps: int, repeats: int,
     return us, info
 
 
+# each model's compiled step: (module, kernel name), as the model's step calls it
+STEP_KERNELS = {("gexx", "aerothermo"): ("plugin.cycle.turbojet_kernel", "step"),
+                ("cf6-class", "aerothermo"): ("plugin.cycle.turbofan_kernel", "run_step"),
+                ("cf6-class", "tf"): ("plugin.tf.model", "tf_step")}
+
+
+def kernel_alone(name: str, steps: int, repeats: int, model: str = "aerothermo") -> list[float]:
+    """µs per call of the model's compiled step kernel alone, called from compiled code with the
+    arguments of one real step (steady at the take-off lever, sea level static, the EEC due):
+    what the step costs without the interpreter around it (the wrapper, its records, the
+    full-range logic). Empty with NUMBA_DISABLE_JIT."""
+    import importlib
+    import numba
+    from .. import jit
+    from ..engines import load_engine
+    if not jit.compiled():
+        return []
+    mod_name, attr = STEP_KERNELS[(name, model)]
+    mod = importlib.import_module(mod_name)
+    kern = getattr(mod, attr)
+    m = load_engine(name, model=model)
+    inp = engine_inputs(m.lever_range[1], P_SL_PSIA * m.p.inlet_recovery, T_SL_DEGR, P_SL_PSIA)
+    s, _ = m.initial_state(inp)
+    seen = []
+
+    def record(*a):
+        seen.append(a)
+        return kern(*a)
+    setattr(mod, attr, record)
+    try:
+        m.step(s, inp, m.p.native_dt_s)
+    finally:
+        setattr(mod, attr, kern)
+    args = seen[0]
+
+    @numba.njit
+    def loop(n, a):
+        for _ in range(n):
+            kern(*a)
+    loop(1, args)
+    out = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        loop(steps, args)
+        out.append(1e6 * (time.perf_counter() - t0) / steps)
+    return out
+
+
 def engine_regimes(name: str, repeats: int, model: str = "aerothermo",
                    scale: float = 1.0) -> dict:
     """Median µs per step in each regime of one engine at its native step: a ground start from
@@ -416,10 +464,14 @@ def main(args) -> int:
             link[f"{model}/{'flood' if flood else 'idle'}"] = {"frame_us": statistics.median(us),
                                                                "layers_us": lay}
     engines = {}
+    kernels = {}
     infos = {}
     for name, model in (("gexx", "aerothermo"), ("cf6-class", "aerothermo"), ("cf6-class", "tf")):
         us, info = engine_alone(name, args.steps, repeats, model)
         engines[f"{name}/{model}"] = statistics.median(us)
+        k = kernel_alone(name, args.steps, repeats, model)
+        if k:
+            kernels[f"{name}/{model}"] = statistics.median(k)
         if model == "aerothermo":
             infos[name] = info
     regimes = {f"{name}/{model}": engine_regimes(name, repeats, model, args.regime_scale)
@@ -436,6 +488,7 @@ def main(args) -> int:
               "malfunctions": [list(m) for m in BENCH_MALFUNCTIONS],
               "recording_overhead_pct": 100.0 * (frame_rec / frame - 1.0),
               "engine_step_us": engines, "engine_details": infos,
+              "engine_kernel_us": kernels,
               "systems_four_engines_us": systems_cost(args.steps, repeats)}
     if not args.no_main_job:
         result["main_job"] = main_job_realtime()
@@ -491,6 +544,9 @@ def print_table(result: dict) -> None:
           f"{sc['model_call_us']:.1f} us)")
     for k, v in result["engine_step_us"].items():
         print(f"  {k} engine step alone:{'':>{25 - len(k)}} {x(v)}")
+        kv = result.get("engine_kernel_us", {}).get(k)
+        if kv is not None:
+            print(f"    its compiled step kernel alone (no interpreter around it): {x(kv)}")
     steps = result["engine_step_us"]
     print(f"  cf6-class TF step / aerothermo step: "
           f"{100.0 * steps['cf6-class/tf'] / steps['cf6-class/aerothermo']:.1f} %")
