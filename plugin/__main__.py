@@ -29,7 +29,9 @@ def main(argv: list[str] | None = None) -> int:
         from .jit import announce
         from .tf import model
         assert subidle_kernel and turbofan_kernel and turbojet_kernel and model
-        announce(lambda m: print(m, file=sys.stderr, flush=True))
+        if announce(lambda m: print(m, file=sys.stderr, flush=True)):
+            from .cli.warm import compile_all       # all at once: later commands only load
+            print(f"  compiled in {compile_all():.0f} s", file=sys.stderr, flush=True)
     return args.func(args)
 
 

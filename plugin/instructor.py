@@ -86,7 +86,10 @@ MAX_ANSWERS_PER_FRAME = 64              # messages sent per frame in answer to r
 CATALOGUE_EVERY_S = 1.0                 # a station's whole catalogue at most this often
 REASON_EVERY_S = 0.1                    # a refusal's reason in words at most this often a station
 DRAIN_MAX = 4096                        # datagrams read from the socket per frame at most
-BUDGET_MIN_S = 2.0e-4                   # reading and handling at most this per frame, ...
+BUDGET_MIN_S = 1.0e-3                   # reading and handling at most this per frame (an eighth
+                                        # of a 120 Hz frame: a station's commands paced at 20
+                                        # datagrams a frame are all handled however cheap the
+                                        # frame itself is), ...
 BUDGET_FRACTION = 0.3                   # ... or this fraction of the frame's own running cost
 RECV_BUFFER_BYTES = 4 * 1024 * 1024     # the kernel's queue while the frame is busy
 REPEAT_WINDOW_S = 5.0                   # a resent command (confirmation > 0) is answered again,

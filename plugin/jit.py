@@ -11,8 +11,8 @@ gives inf or nan, as in the arrays, not an exception).
 A kernel is compiled at its first call and written to numba's disk cache (each module's
 __pycache__, or numba's user cache directory where that is not writable, or NUMBA_CACHE_DIR);
 later runs load it from there. The command line (plugin/__main__.py) imports every module with
-kernels and says before it starts when the cache does not hold them all (`announce`): the first
-run on a machine, or changed code.
+kernels and, when the cache does not hold them all (the first run on a machine, or changed
+code), says so (`announce`) and compiles them all before its command (cli/warm.py).
 """
 
 from __future__ import annotations
@@ -57,6 +57,6 @@ def announce(report) -> bool:
     all those of the modules imported so far); True then."""
     if DISABLED or cached_everywhere(_KERNELS):
         return False
-    report("compiling the engine kernels (first run on this machine, or changed code: about a "
-           "minute; later runs load them from the disk cache)")
+    report("compiling the engine kernels (first run on this machine, or changed code: a minute "
+           "or two; later runs load them from the disk cache)")
     return True

@@ -95,6 +95,21 @@ def gexx():
     return load_engine("gexx")
 
 
+def pytest_configure(config):
+    """Before any test (under pytest-xdist: in the controller, before the workers start), one
+    process compiles the kernels into numba's disk cache, or finds them there: no test's process
+    then spends its time, or its timeout, compiling (a fresh clone's first run, as in CI)."""
+    if hasattr(config, "workerinput") or os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("",
+                                                                                          "0"):
+        return
+    # any command does it (plugin/__main__.py): the shortest
+    proc = subprocess.run([sys.executable, "-m", "plugin", "engine", "gexx", "--until", "0"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=1800,
+                          env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    if proc.returncode != 0:
+        raise pytest.UsageError(f"compiling the kernels failed:\n{proc.stderr[-3000:]}")
+
+
 def pytest_collection_modifyitems(config, items):
     """The long tests first: spread over the workers (pytest-xdist) from the start, they finish
     together instead of one of them running alone at the end."""
