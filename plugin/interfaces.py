@@ -13,6 +13,8 @@ from __future__ import annotations
 import math
 from typing import NamedTuple, Protocol, runtime_checkable
 
+import numpy as np
+
 # ------------------------------------------------------------------------------ phase codes
 # code = position; also the JSBSim property propulsion/engine[i]/phase (docs/ICD.md)
 PHASES = ("off", "crank", "lightoff", "start", "run", "windmill", "rundown")
@@ -178,6 +180,14 @@ class SystemFaults(NamedTuple):
 
 
 NEW = Health()
+
+
+_NEW_VECTOR = np.ones(len(Health._fields))
+
+
+def health_vector(h: Health) -> np.ndarray:
+    """A Health record as the kernels read it: a float64 array in the record's order."""
+    return _NEW_VECTOR if h is NEW else np.array(h, dtype=np.float64)
 TRUE_SENSORS = Sensed()
 NO_FAULTS = Faults()
 NO_SENSOR_FAULTS = SensorFaults()

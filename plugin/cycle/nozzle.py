@@ -2,7 +2,7 @@
 
 The flow balance itself (the pressure ratio the nozzle needs to pass W7 through its effective area
 against the one it has, lines 1583-1593) runs inside the exhaust volume's substep loop
-(volume.exhaust_substeps). ``area_for_flow`` is its inverse. ``gross_thrust`` is not in GEXX:
+(volume.substeps). ``area_for_flow`` is its inverse. ``gross_thrust`` is not in GEXX:
 momentum plus pressure thrust of a convergent nozzle, choked or not, times a thrust coefficient.
 """
 

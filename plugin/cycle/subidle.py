@@ -47,11 +47,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..interfaces import NEW
+from ..interfaces import health_vector
 from ..units import J_FT_LBF_PER_BTU, P_SL_PSIA, RPM_DOT_PER_BTU_S, T_SL_DEGR
 from . import subidle_kernel as SK
 
-_NEW_HEALTH = np.ones(13)
 
 # the characteristics themselves are the kernels of subidle_kernel.py, with its constants:
 # CHOKE_RATIO, the Pamb/P at which the nozzle ellipse is taken as choked; FAR_STOICH, beyond
@@ -227,7 +226,7 @@ class SubIdleModel:
         return (float(n1), float(n2), float(wf_lbm_s), bool(lit), tm is not None,
                 0.0 if tm is None else float(tm), fl.p2_psia, fl.t2_degR, fl.pamb_psia,
                 fl.v0_ft_s, inp.loads.bleed_frac,
-                _NEW_HEALTH if hl is NEW else np.array(hl, dtype=np.float64),
+                health_vector(hl),
                 fa.lp_drag_lbf_ft, fa.hp_drag_lbf_ft, float(offtake_btu_s),
                 float(starter_btu_s), math.nan if eta_fixed is None else float(eta_fixed))
 

@@ -29,7 +29,7 @@ import numpy as np
 from ..control.fadec import TurbofanControl
 from ..control.fadec import TRUE_SENSED, sensed_vector
 from ..interfaces import (NEW, NO_FAULTS, TRUE_SENSORS, Capabilities, EngineInputs, Health,
-                          Loads, engine_inputs, limit)
+                          Loads, engine_inputs, health_vector, limit)
 from ..units import P_SL_PSIA, T_SL_DEGR
 from .gas import GasModel
 from .maps import ScaledCompressor, ScaledTurbine
@@ -37,8 +37,6 @@ from . import turbofan_kernel as K
 from .solver import OFF_MAP, newton
 
 N_BAL = K.N_BAL   # continuity balances
-MIN_SPEED_RPM = 1.0         # a spool dragged to a stop is held here (the wrapper hands it down)
-_NEW_HEALTH = np.ones(13)
 
 
 # a steady state of the running engine lies at or above its idle (the EEC's idle governor); below
@@ -64,8 +62,6 @@ def _inputs(inp: EngineInputs) -> np.ndarray:
                      ld.offtake_hp, fa.lp_drag_lbf_ft, fa.hp_drag_lbf_ft), dtype=np.float64)
 
 
-def _health(h: Health) -> np.ndarray:
-    return _NEW_HEALTH if h is NEW else np.array(h, dtype=np.float64)
 
 
 @dataclass(frozen=True, slots=True)
@@ -364,7 +360,7 @@ class TurbofanEngine:
         v = np.empty(K.N_STATIONS)
         r = K.cycle(self.p.packed, np.array(x, dtype=np.float64), float(n1), float(n2),
                     float(wf_pph), float(tm), float(hl_h), float(hl_l), tuple(idx_h),
-                    tuple(idx_l), _inputs(inp), _health(inp.health), bool(steady), v)
+                    tuple(idx_l), _inputs(inp), health_vector(inp.health), bool(steady), v)
         return self._eval(v, r, inp, stations)
 
     def _eval(self, v, r, inp, stations=None) -> _Eval:
@@ -389,7 +385,7 @@ class TurbofanEngine:
         v = np.empty(K.N_STATIONS)
         r = K.jacobian(self.p.packed, np.array(x, dtype=np.float64), float(n1), float(n2),
                        float(wf), float(tm), float(hl_h), float(hl_l), tuple(idx_h),
-                       tuple(idx_l), _inputs(inp), _health(inp.health), bool(steady), jac, v)
+                       tuple(idx_l), _inputs(inp), health_vector(inp.health), bool(steady), jac, v)
         if not r[4]:
             raise ValueError(f"{self.p.name}: the cycle left its maps")
         return jac, self._eval(v, r, inp)
@@ -444,7 +440,7 @@ class TurbofanEngine:
             s.tm_burner_degR, s.qpc_btu_s, s.hl_hpt, s.hl_lpt, s.idx_hpt, s.idx_lpt, s.w,
             s.wf_pph, s.ctrl_ru, s.p3_psia, s.egt_degR, s.ctrl_elapsed_s, s.ctrl_trim,
             fl.p2_psia, fl.t2_degR, fl.pamb_psia, fl.v0_ft_s, ld.bleed_frac, ld.offtake_hp,
-            fa.lp_drag_lbf_ft, fa.hp_drag_lbf_ft, _health(inp.health),
+            fa.lp_drag_lbf_ft, fa.hp_drag_lbf_ft, health_vector(inp.health),
             TRUE_SENSED if sn is TRUE_SENSORS else sensed_vector(sn), float(c.lever),
             bool(c.on_ground), bool(c.approach), float(fl.mach),
             faulted and fa.n1_control_lost, faulted, fa.fuel_scale, fa.fuel_max_pph, dt_s, w)
@@ -466,12 +462,6 @@ class TurbofanEngine:
         K.limited(self.p.packed, np.array(x, dtype=np.float64), np.array(dx, dtype=np.float64),
                   out)
         return tuple(out.tolist())
-
-    def _evaluate_safe(self, x, n1, n2, wf, tm, s, inp):
-        try:
-            return self.evaluate(x, n1, n2, wf, tm, s.hl_hpt, s.hl_lpt, s.idx_hpt, s.idx_lpt, inp)
-        except (ValueError, ZeroDivisionError, OverflowError, TypeError):
-            return None
 
     def converged(self, s: TurbofanState, inp: EngineInputs, tol: float = 1e-10,
                   max_iter: int = 50):

@@ -26,11 +26,11 @@ import numpy as np
 from ..config import num, nums
 from ..control.fadec import TRUE_SENSED, sensed_vector
 from ..control.gexx import GexxControl
-from ..interfaces import NEW, NO_FAULTS, TRUE_SENSORS, Capabilities, EngineInputs, Loads, limit
+from ..interfaces import (NO_FAULTS, TRUE_SENSORS, Capabilities, EngineInputs, Loads,
+                          health_vector, limit)
 from ..tables import fct
 from ..units import S_PER_H, T_SL_DEGR
 
-MIN_SPEED_RPM = 1.0         # a spool dragged to a stop is held here (the wrapper hands it down)
 from .burner import Burner
 from .compressor import CompressorMap
 from .gas import GasModel
@@ -207,13 +207,6 @@ class GexxOutputs(NamedTuple):
         return self.w2_lbm_s
 
 
-_NEW_HEALTH = np.ones(13)
-
-
-def _health(h) -> np.ndarray:
-    return _NEW_HEALTH if h is NEW else np.array(h, dtype=np.float64)
-
-
 class GexxEngine:
     """GEXX engine model: immutable parameters, explicit state."""
 
@@ -321,7 +314,7 @@ class GexxEngine:
             s.tm_burner_degR, s.w7_lbm_s, s.h7_btu_lbm, s.p7_psia, s.wf_pph, s.a8_in2,
             s.vsv_deg, s.trb_idx, s.p3q2, s.ctrl_elapsed_s, s.hold_speed,
             float(inp.command.lever), fl.p2_psia, fl.t2_degR, fl.pamb_psia, fl.v0_ft_s,
-            inp.loads.bleed_frac, _health(inp.health),
+            inp.loads.bleed_frac, health_vector(inp.health),
             TRUE_SENSED if sn is TRUE_SENSORS else sensed_vector(sn), sn is TRUE_SENSORS,
             faulted, fa.fuel_scale, fa.fuel_max_pph, fa.lp_drag_lbf_ft + fa.hp_drag_lbf_ft,
             dt_s, o)
@@ -369,7 +362,7 @@ class GexxEngine:
             float(s.p5q_guess), float(s.w7_lbm_s), float(s.h7_btu_lbm), float(s.p7_psia),
             tuple(int(i) for i in s.trb_idx), float(wf_pph), float(a8_in2), float(vsv_deg),
             float(fl.p2_psia), float(fl.t2_degR), float(fl.pamb_psia), float(fl.v0_ft_s),
-            float(inp.loads.bleed_frac), _health(inp.health), fa is not NO_FAULTS,
+            float(inp.loads.bleed_frac), health_vector(inp.health), fa is not NO_FAULTS,
             fa.fuel_scale, fa.fuel_max_pph, fa.lp_drag_lbf_ft + fa.hp_drag_lbf_ft, float(dt_s),
             bool(init_volume), bool(bisect), o)
         if status:

@@ -22,7 +22,7 @@ from . import gas as gs
 from . import turbine as tb
 from .burner import burner_k
 from .nozzle import convergent_gross_thrust
-from .volume import substeps
+from .volume import gains, substeps
 
 BTU_S_PER_LBF_FT_RPM = 2.0 * math.pi / 60.0 / J_FT_LBF_PER_BTU
 MIN_SPEED_RPM = 1.0
@@ -175,9 +175,8 @@ def evaluate(G, xnh, tm, gh_guess, hl41r_guess, p5q_guess, w7, h7, p7, idx, wf_p
     fg = convergent_gross_thrust(w7, t7, p7, gs.gamma_of_h(gas, h7), pamb, G[nz + 10])
     w7_now, p7_now, t7_now = w7, p7, t7
     n_sub = int(math.ceil(dt_s / G[G_VOLUME] - 1e-9))   # 0 for dt_s = 0: no volume step
-    dt_sub = dt_s / max(n_sub, 1)
-    vcm = 0.5 * G[G_VOLUME + 1] * dt_sub * G[G_VOLUME + 3] * k
-    vcce = dt_sub * G[G_VOLUME + 2] / (G[G_VOLUME + 4] * k)
+    vcm, vcce = gains(G[G_VOLUME + 1], G[G_VOLUME + 2], G[G_VOLUME + 3], G[G_VOLUME + 4],
+                      dt_s / max(n_sub, 1), k)
     tc = gs.G_T_NOZZLE
     p5, w5, h7, p7, w7 = substeps(vcm, vcce, n_sub, gs.gamma_of_h(gas, h5), h5, p5, w5, t5, duct,
                                   wfc, w7, h7, p7, a8_in2 * n_area, pamb, gas[tc], gas[tc + 1],

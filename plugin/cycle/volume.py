@@ -28,34 +28,24 @@ class Volume:
     def from_section(s: Section) -> "Volume":
         return load(Volume, s)
 
-    def gains(self, dt_sub_s: float, size_scale: float) -> tuple[float, float]:
-        """CM (momentum) and CCE (continuity) gains for a substep; size_scale multiplies A/L and V."""
-        cm = 0.5 * self.momentum_const * dt_sub_s * self.area_over_length_in * size_scale
-        cce = dt_sub_s * self.continuity_const / (self.volume_in3 * size_scale)
-        return cm, cce
 
-
-def exhaust_substeps(vol_cm: float, vol_cce: float, n_sub: int, gamma: float, h5: float,
-                     p5: float, w5: float, t5: float, duct_coeff: float, wfc: float,
-                     w7: float, h7: float, p7: float, a8_in2: float, pamb: float,
-                     noz, gas) -> tuple[float, float, float, float, float]:
-    """n_sub substeps of the station-7 volume (VD7/VDPHXX, errata #10) discharging through the
-    nozzle, whose flow W7 is relaxed each substep toward the nozzle's own flow balance (lines
-    1571-1593, errata #9). Returns (P5, W5, H7, P7, W7) as the listing leaves them (the kernel
-    substeps, with the nozzle's and the gas model's data)."""
-    tc = gas.t_from_hj_nozzle
-    return substeps(vol_cm, vol_cce, n_sub, gamma, h5, p5, w5, t5, duct_coeff, wfc, w7, h7, p7,
-                    a8_in2, pamb, tc[0], tc[1], tc[2], tc[3], gas.strip_gain, gas.strip_offset,
-                    noz.cd_slope, noz.cd_intercept, noz.cd_max, noz.crit_flow_a, noz.crit_flow_b,
-                    noz.choke_fps_a, noz.choke_fps_b, noz.subcrit_c1, noz.subcrit_c2,
-                    noz.flow_relax)
+@kernel
+def gains(momentum_const, continuity_const, area_over_length_in, volume_in3, dt_sub_s,
+          size_scale):
+    """CM (momentum) and CCE (continuity) gains for a substep; size_scale multiplies A/L and V."""
+    cm = 0.5 * momentum_const * dt_sub_s * area_over_length_in * size_scale
+    cce = dt_sub_s * continuity_const / (volume_in3 * size_scale)
+    return cm, cce
 
 
 @kernel
 def substeps(vol_cm, vol_cce, n_sub, gamma, h5, p5, w5, t5, duct_coeff, wfc, w7, h7, p7, a8_in2,
              pamb, c0, c1, c2, c3, sg, so, cd_s, cd_i, cd_max, fa, fb, ha, hb, s1, s2, relax):
-    """exhaust_substeps with the nozzle's data (Nozzle's fields) and the products' nozzle
-    temperature fit (c0..c3, strip gain and offset) as scalars."""
+    """n_sub substeps of the station-7 volume (VD7/VDPHXX, errata #10) discharging through the
+    nozzle, whose flow W7 is relaxed each substep toward the nozzle's own flow balance (lines
+    1571-1593, errata #9), with the nozzle's data (Nozzle's fields) and the products' nozzle
+    temperature fit (c0..c3, strip gain and offset) as scalars. Returns (P5, W5, H7, P7, W7) as
+    the listing leaves them."""
     qgm = 1.0 / gamma
     ce = (gamma - 1.0) * vol_cce
     dcm = vol_cm * ce
